@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(bolus VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(BOLUS_BUILD_TESTS "Build the unit and validation tests" ON)
+option(BOLUS_BUILD_BENCH "Build the throughput benchmarks" ON)
+
+find_package(OpenMP REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(assimp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+
+add_compile_options(-Wall -Wextra)
+
+# The library: every source under src/bolus except the command-line entry point.
+file(GLOB_RECURSE BOLUS_SOURCES CONFIGURE_DEPENDS src/bolus/*.cpp)
+list(FILTER BOLUS_SOURCES EXCLUDE REGEX ".*/app/main\\.cpp$")
+add_library(bolus_core STATIC ${BOLUS_SOURCES})
+target_include_directories(bolus_core PUBLIC src)
+target_compile_definitions(bolus_core PUBLIC
+  BOLUS_VERSION="${PROJECT_VERSION}"
+  BOLUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bolus_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt CLI11::CLI11
+  nlohmann_json::nlohmann_json assimp::assimp PkgConfig::TOMLPP)
+
+add_executable(bolus src/bolus/app/main.cpp)
+target_link_libraries(bolus PRIVATE bolus_core)
+
+if(BOLUS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB_RECURSE BOLUS_TESTS CONFIGURE_DEPENDS tests/*.cpp)
+  add_executable(bolus_tests ${BOLUS_TESTS})
+  target_link_libraries(bolus_tests PRIVATE bolus_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(bolus_tests PRIVATE
+    BOLUS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  gtest_discover_tests(bolus_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()
+
+if(BOLUS_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB BOLUS_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+  if(BOLUS_BENCH_SOURCES)
+    add_executable(bolus_microbench ${BOLUS_BENCH_SOURCES})
+    target_link_libraries(bolus_microbench PRIVATE bolus_core benchmark::benchmark)
+  endif()
+endif()

@@ -1,0 +1,2 @@
+#include <fmt/format.h>
+int main() { fmt::print("bolus {}\n", BOLUS_VERSION); }

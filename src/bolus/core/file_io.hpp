@@ -1,0 +1,18 @@
+// Atomic file writes: every output file is written to a temporary beside its target and renamed
+// into place, so a killed run never leaves a half-written frame, probe table or checkpoint.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <ostream>
+#include <string_view>
+
+namespace bolus {
+
+// Writes through `write` into `path` atomically (temporary file, flush, rename).
+// Throws std::runtime_error naming the path when the file cannot be written.
+void write_file_atomically(const std::filesystem::path& path,
+                           const std::function<void(std::ostream&)>& write);
+void write_file_atomically(const std::filesystem::path& path, std::string_view contents);
+
+}  // namespace bolus

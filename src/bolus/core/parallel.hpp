@@ -1,0 +1,46 @@
+// The one place where bolus threads its loops: OpenMP over particles.
+#pragma once
+
+#include <cstddef>
+#include <omp.h>
+
+namespace bolus {
+
+// Calls body(i) for i in [0, n) across the OpenMP threads. Static schedule: the particles are
+// spatially sorted, so equal index ranges carry nearly equal work and stay cache-local.
+template <class Body>
+void parallel_for(std::size_t n, Body&& body) {
+    const long long count = static_cast<long long>(n);
+#pragma omp parallel for schedule(static)
+    for (long long i = 0; i < count; ++i) body(static_cast<std::size_t>(i));
+}
+
+// Sums value(i) over i in [0, n) in parallel.
+template <class Value>
+double parallel_sum(std::size_t n, Value&& value) {
+    const long long count = static_cast<long long>(n);
+    double total = 0;
+#pragma omp parallel for schedule(static) reduction(+ : total)
+    for (long long i = 0; i < count; ++i) total += value(static_cast<std::size_t>(i));
+    return total;
+}
+
+// Maximum of value(i) over i in [0, n), or `init` when n is 0.
+template <class Value>
+double parallel_max(std::size_t n, double init, Value&& value) {
+    const long long count = static_cast<long long>(n);
+    double best = init;
+#pragma omp parallel for schedule(static) reduction(max : best)
+    for (long long i = 0; i < count; ++i) {
+        const double v = value(static_cast<std::size_t>(i));
+        if (v > best) best = v;
+    }
+    return best;
+}
+
+inline int thread_count() { return omp_get_max_threads(); }
+inline void set_thread_count(int n) {
+    if (n > 0) omp_set_num_threads(n);
+}
+
+}  // namespace bolus

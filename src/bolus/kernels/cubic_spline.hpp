@@ -1,0 +1,49 @@
+// Cubic spline kernel (Monaghan & Lattanzio 1985; Monaghan 1992, eq. 2.6), support 2h, 3-D:
+//   W(q) = sigma / h^3 * { 1 - 1.5 q^2 + 0.75 q^3        0 <= q < 1
+//                          0.25 (2 - q)^3                1 <= q < 2
+//                          0                             q >= 2 },   q = r / h, sigma = 1/pi.
+// The kernel of the paper. Plain value type: no virtuals, no static state.
+#pragma once
+
+#include <numbers>
+
+namespace bolus {
+
+struct CubicSpline {
+    double h;
+    double sigma_over_h3;  // 1 / (pi h^3)
+
+    explicit CubicSpline(double h_) : h(h_), sigma_over_h3(1.0 / (std::numbers::pi * h_ * h_ * h_)) {}
+
+    static constexpr double support_ratio = 2.0;  // support radius / h
+    // Cleary's viscosity normalisation xi for this kernel (Cleary 1998; paper eq. 2).
+    static constexpr double cleary_xi = 4.963;
+    double support() const { return support_ratio * h; }
+
+    double value(double r) const {
+        const double q = r / h;
+        if (q >= 2) return 0;
+        if (q < 1) return sigma_over_h3 * (1 - 1.5 * q * q + 0.75 * q * q * q);
+        const double t = 2 - q;
+        return sigma_over_h3 * 0.25 * t * t * t;
+    }
+    // dW/dr.
+    double derivative(double r) const {
+        const double q = r / h;
+        if (q >= 2) return 0;
+        if (q < 1) return sigma_over_h3 / h * (-3 * q + 2.25 * q * q);
+        const double t = 2 - q;
+        return -sigma_over_h3 / h * 0.75 * t * t;
+    }
+    // F(r) = (dW/dr) / r, so that grad_a W_ab = r_ab F(r). Finite at r -> 0.
+    double gradient_factor(double r) const {
+        const double q = r / h;
+        if (q >= 2) return 0;
+        const double c = sigma_over_h3 / (h * h);
+        if (q < 1) return c * (-3 + 2.25 * q);
+        const double t = 2 - q;
+        return -c * 0.75 * t * t / q;
+    }
+};
+
+}  // namespace bolus

@@ -1,0 +1,44 @@
+// Wendland C2 kernel (Wendland 1995; Dehnen & Aly 2012, table 1), support 2h, 3-D:
+//   W(q) = 21 / (16 pi h^3) (1 - q/2)^4 (2q + 1),  0 <= q < 2,  q = r / h.
+// Free of the pairing instability; an alternative to the paper's cubic spline.
+#pragma once
+
+#include <numbers>
+
+namespace bolus {
+
+struct WendlandC2 {
+    double h;
+    double sigma_over_h3;  // 21 / (16 pi h^3)
+
+    explicit WendlandC2(double h_)
+        : h(h_), sigma_over_h3(21.0 / (16.0 * std::numbers::pi * h_ * h_ * h_)) {}
+
+    static constexpr double support_ratio = 2.0;
+    // Cleary's xi for this kernel: the value that makes eq. 2's viscous term reproduce the
+    // shear viscosity mu in a Couette flow (measured by tests/validation_fluid_test.cpp).
+    static constexpr double cleary_xi = 5.0;
+    double support() const { return support_ratio * h; }
+
+    double value(double r) const {
+        const double q = r / h;
+        if (q >= 2) return 0;
+        const double t = 1 - 0.5 * q;
+        return sigma_over_h3 * t * t * t * t * (2 * q + 1);
+    }
+    // dW/dr = sigma/h^4 * (-5 q (1 - q/2)^3).
+    double derivative(double r) const {
+        const double q = r / h;
+        if (q >= 2) return 0;
+        const double t = 1 - 0.5 * q;
+        return sigma_over_h3 / h * (-5 * q * t * t * t);
+    }
+    double gradient_factor(double r) const {
+        const double q = r / h;
+        if (q >= 2) return 0;
+        const double t = 1 - 0.5 * q;
+        return sigma_over_h3 / (h * h) * (-5 * t * t * t);
+    }
+};
+
+}  // namespace bolus
