@@ -30,6 +30,18 @@ target_compile_definitions(bolus_core PUBLIC
 target_link_libraries(bolus_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt CLI11::CLI11
   nlohmann_json::nlohmann_json assimp::assimp PkgConfig::TOMLPP)
 
+# Built-in scenes: scenes/*.toml compiled into bolus_core as a generated source (outside src/,
+# so the glob above never sees it), regenerated whenever a scene file changes.
+file(GLOB BOLUS_SCENE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.toml)
+string(REPLACE ";" "|" BOLUS_SCENE_LIST "${BOLUS_SCENE_FILES}")
+set(BOLUS_EMBEDDED_SCENES ${PROJECT_BINARY_DIR}/generated/embedded_scenes.cpp)
+add_custom_command(OUTPUT ${BOLUS_EMBEDDED_SCENES}
+  COMMAND ${CMAKE_COMMAND} -DSCENES=${BOLUS_SCENE_LIST} -DOUTPUT=${BOLUS_EMBEDDED_SCENES}
+          -P ${PROJECT_SOURCE_DIR}/src/bolus/scene/embed_scenes.cmake
+  DEPENDS ${BOLUS_SCENE_FILES} ${PROJECT_SOURCE_DIR}/src/bolus/scene/embed_scenes.cmake
+  COMMENT "Embedding the built-in scenes" VERBATIM)
+target_sources(bolus_core PRIVATE ${BOLUS_EMBEDDED_SCENES})
+
 add_executable(bolus src/bolus/app/main.cpp)
 target_link_libraries(bolus PRIVATE bolus_core)
 

@@ -26,6 +26,7 @@ struct ProfileConfig {
     double phase = 0;       // sinusoid, radians
     std::string csv_file;   // keyframes: CSV path (resolved against the scene file's folder)
     std::string csv_column; // keyframes: the column holding this profile's values
+    double csv_scale = 1;   // keyframes: SI value per CSV value (pi/180 for an angle in degrees)
     std::vector<double> key_times, key_values;  // keyframes, loaded from the CSV
 };
 
@@ -106,8 +107,8 @@ struct SceneConfig {
     double xsph = 0;               // XSPH epsilon (Monaghan 1989); 0 off
 
     // [walls.penalty] (Monaghan 1994): a(d) = D/d [(r0/d)^p1 - (r0/d)^p2] n
-    double penalty_strength = 0.5;   // D as a fraction of c^2
-    double penalty_range = 1.0;      // r0 as a fraction of dx
+    double penalty_strength = 0.02;  // D as a fraction of c^2 (see physics/wall_penalty.hpp)
+    double penalty_range = 0.5;      // r0 as a fraction of dx: the lattice sits dx/2 from walls
     int penalty_p1 = 12, penalty_p2 = 4;
 
     // [output]

@@ -1,0 +1,119 @@
+#include "bolus/neighbours/neighbour_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "bolus/core/parallel.hpp"
+
+namespace bolus {
+
+int CellGrid::cell_coord(double x, int axis) const {
+    int c = static_cast<int>(std::floor((x - origin_[axis]) / cell_size_[axis]));
+    if (periodic_[axis]) {
+        c %= dims_[axis];
+        if (c < 0) c += dims_[axis];
+        return c;
+    }
+    return std::clamp(c, 0, dims_[axis] - 1);
+}
+
+void CellGrid::build(std::span<const Vec3> points, double min_cell, const PeriodicBox& box) {
+    if (!(min_cell > 0)) throw std::logic_error("CellGrid: cell size must be positive");
+    periodic_ = box.periodic;
+    Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (const Vec3& p : points) {
+        lo = cwise_min(lo, p);
+        hi = cwise_max(hi, p);
+    }
+    if (points.empty()) lo = hi = Vec3{};
+    for (int a = 0; a < 3; ++a) {
+        if (periodic_[a]) {
+            const double L = box.max[a] - box.min[a];
+            dims_[a] = std::max(1, static_cast<int>(std::floor(L / min_cell)));
+            origin_[a] = box.min[a];
+            cell_size_[a] = L / dims_[a];
+        } else {
+            const double extent = hi[a] - lo[a];
+            // Cap the cell count so a few far-flung points cannot blow up the grid's memory.
+            dims_[a] = std::clamp(static_cast<int>(std::floor(extent / min_cell)) + 1, 1, 4096);
+            origin_[a] = lo[a];
+            cell_size_[a] = std::max(min_cell, extent / dims_[a] * (1 + 1e-12));
+        }
+    }
+    const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
+    if (cells > (1u << 27)) throw std::runtime_error("CellGrid: too many cells");
+
+    // Counting sort by linear cell index.
+    std::vector<std::uint32_t> cell_of(points.size());
+    parallel_for(points.size(), [&](std::size_t p) {
+        const Vec3& x = points[p];
+        cell_of[p] = static_cast<std::uint32_t>(
+            linear(cell_coord(x.x, 0), cell_coord(x.y, 1), cell_coord(x.z, 2)));
+    });
+    cell_start_.assign(cells + 1, 0);
+    for (std::uint32_t c : cell_of) ++cell_start_[c + 1];
+    for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+    order_.resize(points.size());
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::uint32_t p = 0; p < points.size(); ++p) order_[fill[cell_of[p]]++] = p;
+}
+
+template <class Gather>
+void NeighbourLists::build_with(std::size_t n, Gather&& gather) {
+    // Two passes over the same search: count, prefix-sum, fill. Both are parallel and the
+    // result does not depend on the thread count.
+    offsets_.assign(n + 1, 0);
+    parallel_for(n, [&](std::size_t i) {
+        std::uint64_t count = 0;
+        gather(i, [&](std::uint32_t) { ++count; });
+        offsets_[i + 1] = count;
+    });
+    for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
+    indices_.resize(offsets_[n]);
+    parallel_for(n, [&](std::size_t i) {
+        std::uint64_t at = offsets_[i];
+        gather(i, [&](std::uint32_t j) { indices_[at++] = j; });
+    });
+}
+
+void NeighbourLists::build(std::span<const Vec3> points, const CellGrid& grid, double radius,
+                           const PeriodicBox& box) {
+    const double r2 = radius * radius;
+    const bool periodic = box.any();
+    build_with(points.size(), [&](std::size_t i, auto&& emit) {
+        const Vec3 xi = points[i];
+        grid.for_each_near(xi, [&](std::uint32_t j) {
+            if (j == i) return;
+            const Vec3 r = periodic ? box.separation(xi, points[j]) : xi - points[j];
+            if (norm2(r) < r2) emit(j);
+        });
+    });
+    // Sorted neighbour indices: the same lists whatever the grid's visiting order, and
+    // ascending memory access in the force loop.
+    parallel_for(points.size(), [&](std::size_t i) {
+        std::sort(indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]),
+                  indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[i + 1]));
+    });
+}
+
+void NeighbourLists::build_cross(std::span<const Vec3> points, std::span<const Vec3> others,
+                                 std::span<const std::uint32_t> other_ids,
+                                 const CellGrid& other_grid, double radius,
+                                 const PeriodicBox& box) {
+    const double r2 = radius * radius;
+    const bool periodic = box.any();
+    build_with(points.size(), [&](std::size_t i, auto&& emit) {
+        const Vec3 xi = points[i];
+        other_grid.for_each_near(xi, [&](std::uint32_t k) {
+            const Vec3 r = periodic ? box.separation(xi, others[k]) : xi - others[k];
+            if (norm2(r) < r2) emit(other_ids[k]);
+        });
+    });
+    parallel_for(points.size(), [&](std::size_t i) {
+        std::sort(indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]),
+                  indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[i + 1]));
+    });
+}
+
+}  // namespace bolus

@@ -1,0 +1,142 @@
+// Neighbour search: a cell grid with a counting sort, and Verlet-style neighbour lists that are
+// reused across steps while a skin distance allows.
+//
+// build() sorts the particles by cell (the caller applies the returned permutation to every
+// field through the ParticleStore registry, so the particles stay cache-friendly), then
+// gathers, for every particle, all others within the list radius = support + skin. Lists are
+// full (each pair appears in both particles' lists), so the physics gathers without races.
+// The lists stay valid while no particle has moved more than skin / 2 since the build
+// (Verlet 1967; Allen & Tildesley, ch. 5.3).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "bolus/core/vec3.hpp"
+
+namespace bolus {
+
+// The simulation box: used for periodic wrapping (minimum image) along periodic axes.
+struct PeriodicBox {
+    Vec3 min, max;
+    std::array<bool, 3> periodic{false, false, false};
+
+    bool any() const { return periodic[0] || periodic[1] || periodic[2]; }
+    Vec3 length() const { return max - min; }
+    // The shortest vector from b to a under the periodic images (r_ab = x_a - x_b).
+    Vec3 separation(const Vec3& a, const Vec3& b) const {
+        Vec3 r = a - b;
+        const Vec3 L = length();
+        for (int k = 0; k < 3; ++k)
+            if (periodic[k]) r[k] -= L[k] * std::nearbyint(r[k] / L[k]);
+        return r;
+    }
+    // Wraps a position back into the box along periodic axes.
+    Vec3 wrap(Vec3 x) const {
+        const Vec3 L = length();
+        for (int k = 0; k < 3; ++k)
+            if (periodic[k]) x[k] -= L[k] * std::floor((x[k] - min[k]) / L[k]);
+        return x;
+    }
+};
+
+// A uniform grid of cubic-ish cells no smaller than a cut-off, over a set of points.
+class CellGrid {
+public:
+    // Bins `points` into cells of at least `min_cell` on a side. The grid spans the points'
+    // bounding box, or the whole box along periodic axes (where it wraps around).
+    void build(std::span<const Vec3> points, double min_cell, const PeriodicBox& box);
+
+    // Point indices sorted by cell; the points of cell c are sorted()[start(c) .. start(c+1)).
+    std::span<const std::uint32_t> sorted() const { return order_; }
+
+    // Calls f(j) for every point j in the 27 cells around x (wrapping along periodic axes).
+    // Along a periodic axis with fewer than 3 cells, cells are visited once each.
+    template <class F>
+    void for_each_near(const Vec3& x, F&& f) const;
+
+    std::array<int, 3> dims() const { return dims_; }
+
+private:
+    int cell_coord(double x, int axis) const;
+    std::size_t linear(int i, int j, int k) const {
+        return (static_cast<std::size_t>(k) * dims_[1] + j) * dims_[0] + i;
+    }
+
+    Vec3 origin_;
+    Vec3 cell_size_;
+    std::array<int, 3> dims_{1, 1, 1};
+    std::array<bool, 3> periodic_{false, false, false};
+    std::vector<std::uint32_t> cell_start_;  // dims product + 1
+    std::vector<std::uint32_t> order_;
+};
+
+// Compressed neighbour lists: the neighbours of i are indices()[offsets()[i] .. offsets()[i+1]).
+class NeighbourLists {
+public:
+    // Lists every j != i of `points` within `radius` of i (minimum image), using a grid built
+    // over the same points.
+    void build(std::span<const Vec3> points, const CellGrid& grid, double radius,
+               const PeriodicBox& box);
+
+    // Lists, for each of `points`, the `others` (a second set, e.g. wall samples) within
+    // `radius`, using a grid built over `others`; `other_ids` maps grid indices to the ids
+    // stored in the list.
+    void build_cross(std::span<const Vec3> points, std::span<const Vec3> others,
+                     std::span<const std::uint32_t> other_ids, const CellGrid& other_grid,
+                     double radius, const PeriodicBox& box);
+
+    std::span<const std::uint32_t> of(std::size_t i) const {
+        return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
+    }
+    std::span<const std::uint32_t> indices() const { return indices_; }
+    std::size_t pair_count() const { return indices_.size(); }
+    std::size_t bytes() const {
+        return indices_.capacity() * sizeof(std::uint32_t) + offsets_.capacity() * sizeof(std::uint64_t);
+    }
+
+private:
+    template <class Gather>
+    void build_with(std::size_t n, Gather&& gather);
+
+    std::vector<std::uint64_t> offsets_;
+    std::vector<std::uint32_t> indices_;
+};
+
+template <class F>
+void CellGrid::for_each_near(const Vec3& x, F&& f) const {
+    if (order_.empty()) return;
+    int c[3];
+    for (int a = 0; a < 3; ++a) c[a] = cell_coord(x[a], a);
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+        if (periodic_[a] && dims_[a] < 3) {
+            lo[a] = 0;
+            hi[a] = dims_[a] - 1;
+        } else {
+            lo[a] = c[a] - 1;
+            hi[a] = c[a] + 1;
+        }
+    }
+    for (int k = lo[2]; k <= hi[2]; ++k) {
+        int kk = k;
+        if (periodic_[2]) kk = (k + dims_[2]) % dims_[2];
+        else if (k < 0 || k >= dims_[2]) continue;
+        for (int j = lo[1]; j <= hi[1]; ++j) {
+            int jj = j;
+            if (periodic_[1]) jj = (j + dims_[1]) % dims_[1];
+            else if (j < 0 || j >= dims_[1]) continue;
+            for (int i = lo[0]; i <= hi[0]; ++i) {
+                int ii = i;
+                if (periodic_[0]) ii = (i + dims_[0]) % dims_[0];
+                else if (i < 0 || i >= dims_[0]) continue;
+                const std::size_t cell = linear(ii, jj, kk);
+                for (std::uint32_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) f(order_[s]);
+            }
+        }
+    }
+}
+
+}  // namespace bolus

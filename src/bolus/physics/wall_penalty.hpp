@@ -1,0 +1,67 @@
+// Particle-wall repulsion: a Lennard-Jones style penalty on the normal distance to a wall
+// sample (Monaghan 1994, "Simulating free surface flows with SPH", eq. 4.1), which replaces the
+// pressure term for particle-wall pairs (paper, "SPH solid boundary conditions"):
+//
+//   a_a += sum_k w_k(t) R(d) n_k,    R(d) = D / d [ (r0 / d)^p1 - (r0 / d)^p2 ]   for d < r0,
+//
+// d = (x_a - x_k) . n_k the normal distance in front of wall sample k, n_k its unit normal
+// (pointing into the fluid), t the tangential distance, and D = strength * c^2 (m^2/s^2).
+// Monaghan's own pair is p1 = 12, p2 = 4, with r0 the initial particle spacing.
+//
+// Real meshes are sampled at about the particle spacing but irregularly, so each sample's
+// push is weighted by w_k = A_k W2(t; dx), a 2-D cubic spline over the tangential distance
+// times the sample's area: sum_k w_k ~ 1 over a flat wall, so the force does not depend on how
+// densely a wall happens to be sampled. Behind the wall (d < r0 / 2) the push is held at
+// R(r0 / 2): a particle that got that deep (which the energy barrier makes all but
+// impossible) is still pushed back out, with a finite force.
+//
+// Stiffness: near d = r0 the penalty is a spring of stiffness dR/dd = -D (p1 - p2) / r0^2, so an
+// explicit step needs omega dt = sqrt(D (p1 - p2)) dt / r0 below about 0.5
+// (penalty_time_step). With r0 = dx / 2 and D = 0.02 c^2 that limit, 0.62 dx / c, is just
+// above eq. 5's 0.5 h / c = 0.65 dx / c at h = 1.3 dx: the default strength is the stiffest
+// that does not shorten the step. The energy barrier from r0 to r0 / 2 is 337 D = 6.7 c^2 per
+// unit mass, far above the 0.005 c^2 of a particle arriving at V_max = c / 10.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+namespace bolus {
+
+struct PenaltyParams {
+    double strength;  // D, m^2/s^2
+    double range;     // r0, m
+    int p1 = 12, p2 = 4;
+};
+
+inline double int_pow(double x, int n) {
+    double r = 1;
+    for (int i = 0; i < n; ++i) r *= x;
+    return r;
+}
+
+// R(d) of the header, m/s^2; zero at and beyond r0.
+inline double penalty_acceleration(double d, const PenaltyParams& p) {
+    if (d >= p.range) return 0;
+    const double d_eff = d > 0.5 * p.range ? d : 0.5 * p.range;
+    const double ratio = p.range / d_eff;
+    return p.strength / d_eff * (int_pow(ratio, p.p1) - int_pow(ratio, p.p2));
+}
+
+// The largest stable step for the penalty spring (omega dt = 0.5).
+inline double penalty_time_step(const PenaltyParams& p) {
+    return 0.5 * p.range / std::sqrt(p.strength * (p.p1 - p.p2));
+}
+
+// The 2-D cubic spline (Monaghan 1992) with smoothing length s, normalised over the plane;
+// support 2 s.
+inline double tangential_weight_density(double t, double s) {
+    const double q = t / s;
+    if (q >= 2) return 0;
+    const double sigma = 10.0 / (7.0 * std::numbers::pi * s * s);
+    if (q < 1) return sigma * (1 - 1.5 * q * q + 0.75 * q * q * q);
+    const double u = 2 - q;
+    return sigma * 0.25 * u * u * u;
+}
+
+}  // namespace bolus

@@ -1,0 +1,732 @@
+// The scene file, declared once. Defaults come from the default-constructed structs of
+// scene_config.hpp, so the file format and the C++ defaults cannot disagree. Angles are degrees in
+// the file and radians in ProfileConfig; everything else is SI.
+#include "bolus/scene/scene_schema.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "bolus/core/error.hpp"
+
+namespace bolus {
+
+namespace {
+
+namespace s = schema;
+using s::Param;
+using s::Table;
+
+constexpr double radians_per_degree = std::numbers::pi / 180.0;
+
+// String enums of the file and their C++ values, listed once for declaration and conversion.
+constexpr std::pair<const char*, KernelKind> kernel_kinds[] = {
+    {"cubic-spline", KernelKind::cubic_spline},
+    {"wendland-c2", KernelKind::wendland_c2},
+};
+constexpr std::pair<const char*, ProfileConfig::Kind> profile_kinds[] = {
+    {"constant", ProfileConfig::Kind::constant},
+    {"ramp", ProfileConfig::Kind::ramp},
+    {"sinusoid", ProfileConfig::Kind::sinusoid},
+    {"keyframes", ProfileConfig::Kind::keyframes},
+};
+constexpr std::pair<const char*, ShapeConfig::Kind> shape_kinds[] = {
+    {"box", ShapeConfig::Kind::box},           {"sphere", ShapeConfig::Kind::sphere},
+    {"cylinder", ShapeConfig::Kind::cylinder}, {"ellipsoid", ShapeConfig::Kind::ellipsoid},
+    {"torus", ShapeConfig::Kind::torus},       {"mesh", ShapeConfig::Kind::mesh},
+};
+constexpr std::pair<const char*, double> mesh_units[] = {{"m", 1.0}, {"mm", 1e-3}};
+constexpr const char* box_faces[] = {"-x", "+x", "-y", "+y", "-z", "+z"};
+constexpr char axis_names[] = {'x', 'y', 'z'};
+
+template <class Pairs>
+std::vector<std::string> names_of(const Pairs& pairs) {
+    std::vector<std::string> out;
+    for (const auto& [name, value] : pairs) out.emplace_back(name);
+    return out;
+}
+
+template <class Pairs>
+auto value_of(const Pairs& pairs, std::string_view name) {
+    for (const auto& [n, value] : pairs)
+        if (name == n) return value;
+    throw std::logic_error(fmt::format("scene schema: `{}` has no C++ value", name));
+}
+
+template <class Pairs, class V>
+std::string name_of(const Pairs& pairs, V value) {
+    for (const auto& [n, v] : pairs)
+        if (v == value) return n;
+    throw std::logic_error("scene schema: a C++ value has no name");
+}
+
+// ---- declarations --------------------------------------------------------------------------
+
+// A time profile of one scalar in `unit` ("deg" or "m").
+std::shared_ptr<const Table> profile_table(const std::string& unit) {
+    const ProfileConfig d;
+    const double to_file = unit == "deg" ? 1.0 / radians_per_degree : 1.0;
+    const std::string rate_unit = unit + "/s";
+    Table t;
+    t.doc = fmt::format("A time profile of one value in {}.", unit);
+    t.tag_key = "type";
+    t.tag_doc = "The form of the profile.";
+    for (const auto& [name, kind] : profile_kinds) {
+        s::Variant v;
+        v.name = name;
+        switch (kind) {
+            case ProfileConfig::Kind::constant:
+                v.doc = "A fixed value.";
+                v.params.push_back(s::number("value")
+                                       .with_default(d.value * to_file)
+                                       .with_unit(unit)
+                                       .describe("The value at all times."));
+                break;
+            case ProfileConfig::Kind::ramp:
+                v.doc =
+                    "Holds `value` until `start_time`, changes at `rate` until `end_time`, then "
+                    "holds.";
+                v.params.push_back(s::number("value")
+                                       .with_default(d.value * to_file)
+                                       .with_unit(unit)
+                                       .describe("The value up to `start_time`."));
+                v.params.push_back(
+                    s::number("rate")
+                        .with_default(d.rate * to_file)
+                        .with_unit(rate_unit)
+                        .describe("The rate of change between `start_time` and `end_time`."));
+                v.params.push_back(s::number("start_time")
+                                       .with_default(d.start_time)
+                                       .with_unit("s")
+                                       .describe("When the change starts."));
+                v.params.push_back(
+                    s::number("end_time")
+                        .with_default(d.end_time)
+                        .with_unit("s")
+                        .describe("When the change stops (must not precede `start_time`)."));
+                break;
+            case ProfileConfig::Kind::sinusoid:
+                v.doc = "`value + amplitude * sin(360 deg * t / period + phase)`.";
+                v.params.push_back(s::number("value")
+                                       .with_default(d.value * to_file)
+                                       .with_unit(unit)
+                                       .describe("The mean value about which it oscillates."));
+                v.params.push_back(s::number("amplitude")
+                                       .with_default(d.amplitude * to_file)
+                                       .with_unit(unit)
+                                       .describe("The amplitude of the oscillation."));
+                v.params.push_back(
+                    s::number("period").with_default(d.period).with_unit("s").above(0).describe(
+                        "The period of the oscillation."));
+                v.params.push_back(s::number("phase")
+                                       .with_default(d.phase / radians_per_degree)
+                                       .with_unit("deg")
+                                       .describe("The phase at t = 0."));
+                break;
+            case ProfileConfig::Kind::keyframes:
+                v.doc = "Values interpolated between the rows of a CSV file of times and values.";
+                v.params.push_back(s::string("file").describe(
+                    "The CSV file, relative to the scene file's folder."));
+                v.params.push_back(s::string("column").describe(
+                    fmt::format("The CSV column that holds this profile's values, in {}.", unit)));
+                break;
+        }
+        t.variants.push_back(std::move(v));
+    }
+    return std::make_shared<const Table>(std::move(t));
+}
+
+Table mesh_keys(const std::string& what) {
+    const ShapeConfig d;
+    Table t;
+    t.params.push_back(s::string("file").describe(fmt::format(
+        "The {} mesh file (STL, OBJ or PLY), relative to the scene file's folder.", what)));
+    t.params.push_back(s::choice("units", names_of(mesh_units))
+                           .with_default(std::string("m"))
+                           .describe("The length unit of the mesh's coordinates."));
+    t.params.push_back(s::vec3("translate")
+                           .with_default(d.mesh_translate)
+                           .with_unit("m")
+                           .describe("Added to every vertex after scaling to metres."));
+    return t;
+}
+
+Table region_table() {
+    const ShapeConfig d;
+    Table t;
+    t.doc = "A closed region of space, filled with particles on a lattice at the scene's spacing.";
+    t.tag_key = "shape";
+    t.tag_doc = "The kind of region.";
+    auto center = [] {
+        return s::vec3("center").with_unit("m").describe("The centre of the shape.");
+    };
+    auto axis = [&] {
+        return s::vec3("axis").with_default(d.axis).with_unit("1").describe(
+            "The direction of the shape's axis (need not be of unit length, must not be zero).");
+    };
+    for (const auto& [name, kind] : shape_kinds) {
+        s::Variant v;
+        v.name = name;
+        switch (kind) {
+            case ShapeConfig::Kind::box:
+                v.doc = "An axis-aligned box.";
+                v.params.push_back(s::vec3("min").with_unit("m").describe("The lowest corner."));
+                v.params.push_back(s::vec3("max").with_unit("m").describe(
+                    "The highest corner (above `min` on every axis)."));
+                break;
+            case ShapeConfig::Kind::sphere:
+                v.doc = "A ball.";
+                v.params.push_back(center());
+                v.params.push_back(
+                    s::number("radius").with_unit("m").above(0).describe("The radius."));
+                break;
+            case ShapeConfig::Kind::cylinder:
+                v.doc = "A solid circular cylinder.";
+                v.params.push_back(center().describe("The midpoint of the cylinder's axis."));
+                v.params.push_back(axis());
+                v.params.push_back(
+                    s::number("radius").with_unit("m").above(0).describe("The radius."));
+                v.params.push_back(s::number("length").with_unit("m").above(0).describe(
+                    "The length along the axis."));
+                break;
+            case ShapeConfig::Kind::ellipsoid:
+                v.doc = "An axis-aligned ellipsoid.";
+                v.params.push_back(center());
+                v.params.push_back(s::vec3("radii").with_unit("m").above(0).describe(
+                    "The semi-axes along x, y and z."));
+                break;
+            case ShapeConfig::Kind::torus:
+                v.doc = "A solid torus (ring).";
+                v.params.push_back(center());
+                v.params.push_back(axis().describe("The axis of symmetry (must not be zero)."));
+                v.params.push_back(
+                    s::number("major_radius")
+                        .with_unit("m")
+                        .above(0)
+                        .describe("The distance from the centre to the tube's centre line."));
+                v.params.push_back(s::number("minor_radius")
+                                       .with_unit("m")
+                                       .above(0)
+                                       .describe("The radius of the tube (below `major_radius`)."));
+                break;
+            case ShapeConfig::Kind::mesh: {
+                v.doc = "The inside of a closed triangle mesh.";
+                v.params = mesh_keys("closed").params;
+                break;
+            }
+        }
+        t.variants.push_back(std::move(v));
+    }
+    return t;
+}
+
+Table fluid_table() {
+    const FluidConfig d;
+    Table t;
+    t.params.push_back(s::string("name").with_default(d.name).describe(
+        "The body's name in output files (unique among fluids and walls)."));
+    t.params.push_back(
+        s::number("density").with_default(d.density).with_unit("kg/m^3").above(0).describe(
+            "The rest density rho0."));
+    t.params.push_back(s::number("viscosity")
+                           .with_default(d.viscosity)
+                           .with_unit("Pa s")
+                           .at_least(0)
+                           .describe("The dynamic viscosity mu."));
+    t.params.push_back(s::number("gamma").with_default(d.gamma).with_unit("1").above(0).describe(
+        "The exponent of the Tait equation of state."));
+    t.params.push_back(s::vec3("initial_velocity")
+                           .with_default(d.initial_velocity)
+                           .with_unit("m/s")
+                           .describe("The velocity of every particle at t = 0."));
+    t.params.push_back(
+        s::boolean("hydrostatic_start")
+            .with_default(d.hydrostatic_start)
+            .describe("Start from the hydrostatic density p = rho0 g (H - z) instead of rho0."));
+    t.params.push_back(
+        s::table("region", region_table()).describe("The region the fluid fills at t = 0."));
+    return t;
+}
+
+Table motion_table() {
+    const MotionConfig d;
+    Table t;
+    t.doc =
+        "x(t) = R(angle(t), axis) (x0 - pivot) + pivot + (translation_x(t), translation_y(t), "
+        "translation_z(t)); a profile left out stays 0.";
+    t.params.push_back(s::vec3("pivot").with_default(d.pivot).with_unit("m").describe(
+        "The point the rotation turns about."));
+    t.params.push_back(s::vec3("axis").with_default(d.axis).with_unit("1").describe(
+        "The rotation axis (need not be of unit length, must not be zero)."));
+    t.params.push_back(s::table("angle", profile_table("deg"))
+                           .optional()
+                           .describe("The rotation angle about `axis` through `pivot`."));
+    const auto translation = profile_table("m");
+    for (char axis_name : axis_names)
+        t.params.push_back(s::table(fmt::format("translation_{}", axis_name), translation)
+                               .optional()
+                               .describe(fmt::format("The displacement along {}.", axis_name)));
+    return t;
+}
+
+Table wall_table() {
+    const WallConfig d;
+    Table t;
+    t.doc = "Give exactly one of `box` or `mesh`.";
+    t.params.push_back(s::string("name").with_default(d.name).describe(
+        "The body's name in output files (unique among fluids and walls)."));
+    Table box;
+    box.params.push_back(s::vec3("min").with_unit("m").describe("The lowest corner."));
+    box.params.push_back(
+        s::vec3("max").with_unit("m").describe("The highest corner (above `min` on every axis)."));
+    box.params.push_back(s::string_list("open", {std::begin(box_faces), std::end(box_faces)})
+                             .with_default(d.box_open_faces)
+                             .describe("Faces left open, as a tank's open top is `[\"+z\"]`."));
+    t.params.push_back(s::table("box", std::move(box))
+                           .optional()
+                           .describe("A wall made of the faces of an axis-aligned box."));
+    t.params.push_back(
+        s::table("mesh", mesh_keys("wall")).optional().describe("A wall made of a triangle mesh."));
+    t.params.push_back(
+        s::boolean("flip_normals")
+            .with_default(d.flip_normals)
+            .describe("Reverse the surface normals: the fluid side is where they point."));
+    t.params.push_back(s::vec3("torque_point")
+                           .with_default(d.torque_point)
+                           .with_unit("m")
+                           .describe("The point the reaction torque on the wall is taken about."));
+    t.params.push_back(
+        s::table("motion", motion_table())
+            .optional()
+            .describe("The wall's prescribed rigid motion; left out, the wall is fixed."));
+    return t;
+}
+
+Table build_scene_schema() {
+    const SceneConfig d;
+    Table scene;
+    scene.params.push_back(s::string("name").describe("The scene's name, used in output files."));
+    scene.params.push_back(s::string("description")
+                               .with_default(d.description)
+                               .describe("A line about what the scene shows."));
+
+    Table sim;
+    auto add = [&](Table& t, Param p) { t.params.push_back(std::move(p)); };
+    add(sim, s::number("end_time")
+                 .with_default(d.end_time)
+                 .with_unit("s")
+                 .above(0)
+                 .describe("The simulated time at which the run stops."));
+    add(sim, s::number("output_interval")
+                 .with_default(d.output_interval)
+                 .with_unit("s")
+                 .above(0)
+                 .describe("The simulated time between output frames and probe rows."));
+    add(sim, s::number("spacing").with_default(d.spacing).with_unit("m").above(0).describe(
+                 "The particle spacing dx of the initial lattice."));
+    add(sim, s::number("h_over_dx")
+                 .with_default(d.h_over_dx)
+                 .with_unit("1")
+                 .at_least(1.0)
+                 .at_most(2.5)
+                 .describe("The smoothing length h as a multiple of dx."));
+    add(sim, s::choice("kernel", names_of(kernel_kinds))
+                 .with_default(name_of(kernel_kinds, d.kernel))
+                 .describe("The smoothing kernel."));
+    add(sim, s::vec3("gravity").with_default(d.gravity).with_unit("m/s^2").describe(
+                 "The gravitational acceleration."));
+    add(sim,
+        s::number("max_speed")
+            .with_default(d.max_speed)
+            .with_unit("m/s")
+            .above(0)
+            .describe("The largest flow speed expected, V_max; the sound speed is c = 10 V_max."));
+    add(sim, s::number("sound_speed")
+                 .optional()
+                 .with_unit("m/s")
+                 .above(0)
+                 .describe("The speed of sound c, when given instead of 10 `max_speed`."));
+    add(sim,
+        s::number("courant").with_default(d.courant).with_unit("1").above(0).at_most(1).describe(
+            "The Courant factor of the time-step rule."));
+    add(sim, s::number("skin").with_default(d.skin).with_unit("1").at_least(0).at_most(1).describe(
+                 "The neighbour-list skin as a fraction of the kernel support."));
+    add(sim,
+        s::vec3("domain_min")
+            .with_default(d.domain_min)
+            .with_unit("m")
+            .describe("The lowest corner of the domain; a particle leaving it stops the run."));
+    add(sim, s::vec3("domain_max")
+                 .with_default(d.domain_max)
+                 .with_unit("m")
+                 .describe("The highest corner of the domain (above `domain_min` on every axis)."));
+    add(sim, s::bool3("periodic")
+                 .with_default(d.periodic)
+                 .describe("Whether the domain is periodic along x, y and z."));
+    add(sim, s::vec3("body_force")
+                 .with_default(d.body_force)
+                 .with_unit("m/s^2")
+                 .describe("An extra acceleration on every fluid particle, such as a "
+                           "pressure-gradient drive."));
+    add(sim, s::number("min_time_step")
+                 .with_default(d.min_time_step)
+                 .with_unit("s")
+                 .above(0)
+                 .describe("A time step below this is a collapse and stops the run."));
+    add(sim, s::number("density_diffusion")
+                 .with_default(d.density_diffusion)
+                 .with_unit("1")
+                 .at_least(0)
+                 .at_most(1)
+                 .describe("The delta-SPH density diffusion coefficient (Molteni & Colagrossi "
+                           "2009); 0 is off."));
+    add(sim, s::number("xsph").with_default(d.xsph).with_unit("1").at_least(0).at_most(1).describe(
+                 "The XSPH velocity smoothing epsilon (Monaghan 1989); 0 is off."));
+
+    Table penalty;
+    penalty.doc = "The wall penalty force (Monaghan 1994): a(d) = D/d [(r0/d)^p1 - (r0/d)^p2] n.";
+    add(penalty, s::number("strength")
+                     .with_default(d.penalty_strength)
+                     .with_unit("1")
+                     .above(0)
+                     .describe("D as a fraction of c^2."));
+    add(penalty, s::number("range")
+                     .with_default(d.penalty_range)
+                     .with_unit("1")
+                     .above(0)
+                     .describe("r0 as a fraction of dx."));
+    add(penalty, s::integer("p1")
+                     .with_default(d.penalty_p1)
+                     .at_least(1)
+                     .at_most(64)
+                     .describe("The repulsive exponent (above `p2`)."));
+    add(penalty, s::integer("p2")
+                     .with_default(d.penalty_p2)
+                     .at_least(1)
+                     .at_most(64)
+                     .describe("The attractive exponent."));
+
+    Table output;
+    add(output,
+        s::integer("checkpoint_every_steps")
+            .with_default(d.checkpoint_every_steps)
+            .at_least(0)
+            .at_most(2147483647)
+            .describe("Write a checkpoint every this many steps; 0 is never by step count."));
+    add(output,
+        s::number("checkpoint_every_minutes")
+            .with_default(d.checkpoint_every_minutes)
+            .with_unit("min")
+            .at_least(0)
+            .describe(
+                "Write a checkpoint every this many minutes of wall time; 0 is never by time."));
+
+    Table root;
+    add(root, s::table("scene", std::move(scene)).describe("What the scene is."));
+    add(root, s::table("simulation", std::move(sim))
+                  .defaulted()
+                  .describe("Time, resolution, kernel, sound speed and domain."));
+    add(root, s::table("penalty", std::move(penalty))
+                  .defaulted()
+                  .describe("The repulsive force that keeps fluid out of walls."));
+    add(root, s::table("output", std::move(output)).defaulted().describe("Checkpoints."));
+    add(root, s::table_list("fluid", fluid_table()).describe("A fluid body."));
+    add(root, s::table_list("wall", wall_table()).describe("A rigid wall body."));
+    return root;
+}
+
+// ---- conversion and cross-key checks -------------------------------------------------------
+
+class Converter {
+  public:
+    Converter(std::filesystem::path base_dir, s::Diagnostics& errors)
+        : base_dir_(std::move(base_dir)), errors_(errors) {}
+
+    SceneConfig scene(const s::Reader& root) {
+        SceneConfig c;
+        const s::Reader scene = *root.table("scene");
+        c.name = scene.string("name");
+        c.description = scene.string("description");
+
+        const s::Reader sim = *root.table("simulation");
+        c.end_time = sim.number("end_time");
+        c.output_interval = sim.number("output_interval");
+        c.spacing = sim.number("spacing");
+        c.h_over_dx = sim.number("h_over_dx");
+        c.kernel = value_of(kernel_kinds, sim.string("kernel"));
+        c.gravity = sim.vec3("gravity");
+        c.max_speed = sim.number("max_speed");
+        c.sound_speed = sim.optional_number("sound_speed");
+        c.courant = sim.number("courant");
+        c.skin = sim.number("skin");
+        c.domain_min = sim.vec3("domain_min");
+        c.domain_max = sim.vec3("domain_max");
+        for (int i = 0; i < 3; ++i) {
+            if (c.domain_max[i] <= c.domain_min[i]) {
+                errors_.error(sim.where("domain_max"), sim.path("domain_max"),
+                              fmt::format("must exceed simulation.domain_min on every axis, but "
+                                          "{}: {} <= {}",
+                                          axis_names[i], c.domain_max[i], c.domain_min[i]));
+                break;
+            }
+        }
+        c.periodic = sim.bool3("periodic");
+        c.body_force = sim.vec3("body_force");
+        c.min_time_step = sim.number("min_time_step");
+        c.density_diffusion = sim.number("density_diffusion");
+        c.xsph = sim.number("xsph");
+
+        const s::Reader penalty = *root.table("penalty");
+        c.penalty_strength = penalty.number("strength");
+        c.penalty_range = penalty.number("range");
+        c.penalty_p1 = static_cast<int>(penalty.integer("p1"));
+        c.penalty_p2 = static_cast<int>(penalty.integer("p2"));
+        if (c.penalty_p1 <= c.penalty_p2)
+            errors_.error(
+                penalty.where("p1"), penalty.path("p1"),
+                fmt::format("must exceed penalty.p2 ({}), got {}", c.penalty_p2, c.penalty_p1));
+
+        const s::Reader output = *root.table("output");
+        c.checkpoint_every_steps = static_cast<int>(output.integer("checkpoint_every_steps"));
+        c.checkpoint_every_minutes = output.number("checkpoint_every_minutes");
+
+        for (const auto& f : root.table_list("fluid")) {
+            c.fluids.push_back(fluid(f));
+            name_used(f, c.fluids.back().name);
+        }
+        for (const auto& w : root.table_list("wall")) {
+            c.walls.push_back(wall(w));
+            name_used(w, c.walls.back().name);
+        }
+        return c;
+    }
+
+  private:
+    std::string resolve(const std::string& file) const {
+        const std::filesystem::path p(file);
+        if (p.is_absolute() || base_dir_.empty()) return file;
+        return (base_dir_ / p).lexically_normal().string();
+    }
+
+    void name_used(const s::Reader& body, const std::string& name) {
+        const std::string here = s::location(body.where("name"));
+        auto [it, fresh] = names_.emplace(name, std::make_pair(body.path("name"), here));
+        if (!fresh)
+            errors_.error(body.where("name"), body.path("name"),
+                          fmt::format("duplicate name \"{}\", already used by {} at {}", name,
+                                      it->second.first, it->second.second));
+    }
+
+    void nonzero(const s::Reader& r, std::string_view key, const Vec3& v) {
+        if (norm2(v) == 0) errors_.error(r.where(key), r.path(key), "must not be the zero vector");
+    }
+
+    void above_min(const s::Reader& r, const Vec3& lo, const Vec3& hi) {
+        for (int i = 0; i < 3; ++i) {
+            if (hi[i] <= lo[i]) {
+                errors_.error(r.where("max"), r.path("max"),
+                              fmt::format("must exceed `min` on every axis, but {}: {} <= {}",
+                                          axis_names[i], hi[i], lo[i]));
+                return;
+            }
+        }
+    }
+
+    ShapeConfig region(const s::Reader& r) {
+        ShapeConfig sh;
+        sh.kind = value_of(shape_kinds, r.tag());
+        switch (sh.kind) {
+            case ShapeConfig::Kind::box:
+                sh.min = r.vec3("min");
+                sh.max = r.vec3("max");
+                above_min(r, sh.min, sh.max);
+                break;
+            case ShapeConfig::Kind::sphere:
+                sh.center = r.vec3("center");
+                sh.radius = r.number("radius");
+                break;
+            case ShapeConfig::Kind::cylinder:
+                sh.center = r.vec3("center");
+                sh.axis = r.vec3("axis");
+                nonzero(r, "axis", sh.axis);
+                sh.radius = r.number("radius");
+                sh.length = r.number("length");
+                break;
+            case ShapeConfig::Kind::ellipsoid:
+                sh.center = r.vec3("center");
+                sh.radii = r.vec3("radii");
+                break;
+            case ShapeConfig::Kind::torus:
+                sh.center = r.vec3("center");
+                sh.axis = r.vec3("axis");
+                nonzero(r, "axis", sh.axis);
+                sh.radius = r.number("major_radius");
+                sh.minor_radius = r.number("minor_radius");
+                if (sh.minor_radius >= sh.radius)
+                    errors_.error(r.where("minor_radius"), r.path("minor_radius"),
+                                  fmt::format("must be below major_radius ({}), got {}", sh.radius,
+                                              sh.minor_radius));
+                break;
+            case ShapeConfig::Kind::mesh:
+                sh.mesh_file = resolve(r.string("file"));
+                sh.mesh_scale = value_of(mesh_units, r.string("units"));
+                sh.mesh_translate = r.vec3("translate");
+                break;
+        }
+        return sh;
+    }
+
+    FluidConfig fluid(const s::Reader& r) {
+        FluidConfig f;
+        f.name = r.string("name");
+        f.density = r.number("density");
+        f.viscosity = r.number("viscosity");
+        f.gamma = r.number("gamma");
+        f.initial_velocity = r.vec3("initial_velocity");
+        f.hydrostatic_start = r.boolean("hydrostatic_start");
+        f.region = region(*r.table("region"));
+        return f;
+    }
+
+    // `scale`: SI units per file unit of the profile's value (radians per degree for an angle).
+    ProfileConfig profile(const s::Reader& r, double scale) {
+        ProfileConfig p;
+        p.kind = value_of(profile_kinds, r.tag());
+        switch (p.kind) {
+            case ProfileConfig::Kind::constant:
+                p.value = r.number("value") * scale;
+                break;
+            case ProfileConfig::Kind::ramp:
+                p.value = r.number("value") * scale;
+                p.rate = r.number("rate") * scale;
+                p.start_time = r.number("start_time");
+                p.end_time = r.number("end_time");
+                if (p.end_time < p.start_time)
+                    errors_.error(r.where("end_time"), r.path("end_time"),
+                                  fmt::format("must not precede start_time ({}), got {}",
+                                              p.start_time, p.end_time));
+                break;
+            case ProfileConfig::Kind::sinusoid:
+                p.value = r.number("value") * scale;
+                p.amplitude = r.number("amplitude") * scale;
+                p.period = r.number("period");
+                p.phase = r.number("phase") * radians_per_degree;
+                break;
+            case ProfileConfig::Kind::keyframes:
+                p.csv_file = resolve(r.string("file"));
+                p.csv_column = r.string("column");
+                p.csv_scale = scale;
+                break;
+        }
+        return p;
+    }
+
+    MotionConfig motion(const s::Reader& r) {
+        MotionConfig m;
+        m.pivot = r.vec3("pivot");
+        m.axis = r.vec3("axis");
+        nonzero(r, "axis", m.axis);
+        if (auto angle = r.table("angle")) m.angle = profile(*angle, radians_per_degree);
+        for (std::size_t i = 0; i < 3; ++i)
+            if (auto d = r.table(fmt::format("translation_{}", axis_names[i])))
+                m.translation[i] = profile(*d, 1.0);
+        return m;
+    }
+
+    WallConfig wall(const s::Reader& r) {
+        WallConfig w;
+        w.name = r.string("name");
+        const auto box = r.table("box");
+        const auto mesh = r.table("mesh");
+        if (box && mesh) {
+            errors_.error(
+                r.where("mesh"), r.path("mesh"),
+                fmt::format("a wall takes one of `box` or `mesh`, and `box` is given at {}",
+                            s::location(r.where("box"))));
+        } else if (!box && !mesh) {
+            errors_.error(r.where(), r.path(), "a wall needs one of `box` or `mesh`");
+        }
+        if (box) {
+            w.source = WallConfig::Source::box;
+            w.box_min = box->vec3("min");
+            w.box_max = box->vec3("max");
+            above_min(*box, w.box_min, w.box_max);
+            w.box_open_faces = box->string_list("open");
+        } else if (mesh) {
+            w.source = WallConfig::Source::mesh;
+            w.mesh_file = resolve(mesh->string("file"));
+            w.mesh_scale = value_of(mesh_units, mesh->string("units"));
+            w.mesh_translate = mesh->vec3("translate");
+        }
+        w.flip_normals = r.boolean("flip_normals");
+        w.torque_point = r.vec3("torque_point");
+        if (auto m = r.table("motion")) w.motion = motion(*m);
+        return w;
+    }
+
+    std::filesystem::path base_dir_;
+    s::Diagnostics& errors_;
+    std::map<std::string, std::pair<std::string, std::string>> names_;  // name -> (key, location)
+};
+
+}  // namespace
+
+const schema::Table& scene_schema() {
+    static const Table schema = build_scene_schema();
+    return schema;
+}
+
+SceneConfig load_scene_text(std::string_view text, const std::string& source_name,
+                            const std::filesystem::path& base_dir,
+                            const std::vector<std::string>& overrides) {
+    toml::table root;
+    try {
+        root = toml::parse(text, source_name);
+    } catch (const toml::parse_error& e) {
+        throw InputError(
+            fmt::format("{}: TOML syntax error: {}", s::location(e.source()), e.description()));
+    }
+    const Table& spec = scene_schema();
+    for (const auto& o : overrides) s::apply_override(root, spec, o);
+
+    toml::source_region file_start;
+    file_start.begin = {1, 1};
+    file_start.end = {1, 1};
+    file_start.path = std::make_shared<const std::string>(source_name);
+    s::Diagnostics errors;
+    s::validate(root, spec, errors, file_start);
+    errors.throw_if_any();
+    SceneConfig config = Converter(base_dir, errors).scene(s::Reader(root, spec, "", file_start));
+    errors.throw_if_any();
+    config.source_file = source_name;
+    return config;
+}
+
+SceneConfig load_scene_file(const std::filesystem::path& file,
+                            const std::vector<std::string>& overrides) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw InputError(fmt::format("{}: cannot read the scene file", file.string()));
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::filesystem::path base = std::filesystem::absolute(file).parent_path();
+    return load_scene_text(text.str(), file.string(), base, overrides);
+}
+
+std::string scene_reference_markdown() {
+    return schema::reference_markdown(
+        scene_schema(), "Scene file reference",
+        "A bolus scene is a TOML file. Units are SI, except angles, which are in degrees. A key "
+        "left out takes its default; an unknown key, a value of the wrong type or out of range is "
+        "an error. Any key can be overridden from the command line with `--set key=value`, as in "
+        "`--set simulation.end_time=0.5` or `--set wall[1].motion.angle.amplitude=10`. Relative "
+        "file paths resolve against the scene file's folder.\n\n"
+        "This file is generated from the declarations in `src/bolus/scene/scene_schema.cpp`: "
+        "`bolus scene-reference > docs/scene-reference.md` rewrites it.");
+}
+
+}  // namespace bolus

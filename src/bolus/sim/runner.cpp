@@ -1,0 +1,316 @@
+#include "bolus/sim/runner.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "bolus/core/error.hpp"
+#include "bolus/core/file_io.hpp"
+#include "bolus/core/parallel.hpp"
+#include "bolus/output/checkpoint.hpp"
+#include "bolus/output/probe_table.hpp"
+#include "bolus/output/summary.hpp"
+#include "bolus/output/vtk_writer.hpp"
+#include "bolus/scene/builtin_scenes.hpp"
+#include "bolus/scene/scene_schema.hpp"
+#include "bolus/sim/simulation.hpp"
+
+namespace bolus {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::vector<std::string> probe_columns(const Simulation& sim) {
+    std::vector<std::string> c = {"time", "dt", "step", "kinetic_energy", "max_speed", "total_mass"};
+    for (const auto& w : sim.walls().bodies())
+        for (const char* q : {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz"}) c.push_back(w.name + "_" + q);
+    return c;
+}
+
+std::vector<double> probe_row(const Simulation& sim) {
+    std::vector<double> row = {sim.time(), sim.time_step(), static_cast<double>(sim.step_count()),
+                               sim.kinetic_energy(), sim.max_speed(), sim.total_mass()};
+    for (std::size_t b = 0; b < sim.walls().bodies().size(); ++b) {
+        const Vec3 f = sim.wall_force()[b], t = sim.wall_torque()[b];
+        row.insert(row.end(), {f.x, f.y, f.z, t.x, t.y, t.z});
+    }
+    return row;
+}
+
+std::string safe_name(std::string s) {
+    for (char& c : s)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+    return s;
+}
+
+// Everything of a run that is not the simulation: the output folder and its schedule.
+class Session {
+public:
+    Session(const SceneSource& source, const RunOptions& options, bool resuming)
+        : source_(source),
+          options_(options),
+          scene_(load_scene_text(source.text, source.name, source.base_dir, source.overrides)),
+          sim_(scene_),
+          dir_(options.out_dir),
+          pvd_(dir_ / "run.pvd"),
+          probes_(dir_ / "probes.csv", probe_columns(sim_),
+                  resuming ? ProbeTable::Existing::append : ProbeTable::Existing::replace) {
+        end_time_ = options.end_time ? *options.end_time : scene_.end_time;
+        fs::create_directories(dir_ / "frames");
+        fs::create_directories(dir_ / "checkpoints");
+        if (!resuming) write_run_file();
+    }
+
+    void resume() {
+        const fs::path latest = latest_checkpoint();
+        const nlohmann::json state = load_checkpoint(latest, sim_.particles());
+        sim_.restore(state.at("simulation"));
+        next_output_ = state.at("next_output").get<double>();
+        frame_ = state.at("frame").get<int>();
+        // Frames and probe rows written after the checkpoint are written again.
+        ProbeTable::truncate_after(dir_ / "probes.csv", sim_.time());
+        pvd_ = PvdCollection::load(dir_ / "run.pvd");
+        pvd_.truncate_after(sim_.time());
+        pvd_.write();
+        resumed_from_ = latest;
+    }
+
+    RunResult run() {
+        const auto start = Clock::now();
+        last_checkpoint_wall_ = start;
+        const long long first_step = sim_.step_count();
+        if (sim_.step_count() == 0 && sim_.time() == 0) write_output();
+        RunResult result;
+        result.particles = sim_.particles().size();
+        try {
+            while (sim_.time() < end_time_ - 1e-12 * end_time_) {
+                if (options_.stop_after_steps >= 0 &&
+                    sim_.step_count() - first_step >= options_.stop_after_steps)
+                    break;
+                sim_.step();
+                if (sim_.time() >= next_output_ - 1e-12) write_output();
+                if (checkpoint_due()) write_checkpoint();
+                progress(start, false);
+            }
+        } catch (const NumericalError& e) {
+            finish(start, first_step, result, e.what());
+            throw;
+        }
+        result.finished = sim_.time() >= end_time_ - 1e-12 * end_time_;
+        if (result.finished) write_checkpoint();
+        progress(start, true);
+        finish(start, first_step, result, "");
+        return result;
+    }
+
+private:
+    void write_run_file() const {
+        const nlohmann::json run = {{"scene_text", source_.text},
+                                    {"scene_name", source_.name},
+                                    {"base_dir", source_.base_dir.string()},
+                                    {"overrides", source_.overrides},
+                                    {"end_time", end_time_}};
+        write_file_atomically(dir_ / "run.json", run.dump(2));
+    }
+
+    void write_output() {
+        const std::string tag = fmt::format("{:06d}", frame_);
+        if (options_.write_frames) {
+            const std::string particles = "frames/particles_" + tag + ".vtu";
+            write_vtu(dir_ / particles, sim_.particles(), sim_.fields().position,
+                      sim_.particles().size());
+            pvd_.add(sim_.time(), particles, 0, "particles");
+            int part = 1;
+            for (const auto& w : sim_.walls().bodies()) {
+                // A fixed wall is written once and shown at every frame.
+                const std::string file = w.moving()
+                                             ? "frames/wall_" + safe_name(w.name) + "_" + tag + ".vtp"
+                                             : "frames/wall_" + safe_name(w.name) + ".vtp";
+                if (w.moving() || frame_ == 0 || !fs::exists(dir_ / file))
+                    write_vtp(dir_ / file, w.vertices, w.rest_mesh.triangles,
+                              {{"velocity", w.vertex_velocity}});
+                pvd_.add(sim_.time(), file, part++, w.name);
+            }
+            pvd_.write();
+        }
+        probes_.append(probe_row(sim_));
+        ++frame_;
+        while (next_output_ <= sim_.time() + 1e-12) next_output_ += scene_.output_interval;
+    }
+
+    bool checkpoint_due() const {
+        const SceneConfig& s = scene_;
+        if (s.checkpoint_every_steps > 0 && sim_.step_count() % s.checkpoint_every_steps == 0)
+            return true;
+        if (s.checkpoint_every_minutes > 0) {
+            const double minutes =
+                std::chrono::duration<double>(Clock::now() - last_checkpoint_wall_).count() / 60;
+            if (minutes >= s.checkpoint_every_minutes) return true;
+        }
+        return false;
+    }
+
+    void write_checkpoint() {
+        const nlohmann::json state = {{"simulation", sim_.checkpoint_state()},
+                                      {"next_output", next_output_},
+                                      {"frame", frame_}};
+        const fs::path file = dir_ / "checkpoints" / fmt::format("step_{:012d}.bin", sim_.step_count());
+        save_checkpoint(file, sim_.particles(), state);
+        sim_.request_rebuild();  // the resumed run starts with a rebuild: so does this one
+        last_checkpoint_wall_ = Clock::now();
+        // Keep the two newest.
+        std::vector<fs::path> all;
+        for (const auto& e : fs::directory_iterator(dir_ / "checkpoints"))
+            if (e.path().extension() == ".bin") all.push_back(e.path());
+        std::sort(all.begin(), all.end());
+        for (std::size_t k = 0; k + 2 < all.size(); ++k) fs::remove(all[k]);
+    }
+
+    fs::path latest_checkpoint() const {
+        std::vector<fs::path> all;
+        if (fs::exists(dir_ / "checkpoints"))
+            for (const auto& e : fs::directory_iterator(dir_ / "checkpoints"))
+                if (e.path().extension() == ".bin") all.push_back(e.path());
+        if (all.empty())
+            throw InputError(fmt::format("{}: no checkpoint to resume from (checkpoints/ is empty)",
+                                         dir_.string()));
+        std::sort(all.begin(), all.end());
+        return all.back();
+    }
+
+    void progress(Clock::time_point start, bool final) {
+        if (options_.quiet) return;
+        const auto now = Clock::now();
+        if (!final && now - last_progress_ < std::chrono::seconds(1)) return;
+        last_progress_ = now;
+        const double wall = std::chrono::duration<double>(now - start).count();
+        const double steps = static_cast<double>(sim_.step_count() - progress_first_step_);
+        const double rate = wall > 0 ? steps / wall : 0;
+        const double fraction = end_time_ > 0 ? sim_.time() / end_time_ : 1;
+        const double sim_rate = wall > 0 ? (sim_.time() - progress_first_time_) / wall : 0;
+        const double eta = sim_rate > 0 ? (end_time_ - sim_.time()) / sim_rate : 0;
+        fmt::print(stderr, "{}t = {:.4f} s of {:.4g} ({:5.1f} %)  {:.0f} steps/s  {:.3g} particle-steps/s  ETA {:.0f} s{}",
+                   isatty(2) ? "\r" : "", sim_.time(), end_time_, 100 * fraction, rate,
+                   rate * static_cast<double>(sim_.particles().size()), eta,
+                   isatty(2) && !final ? "   " : "\n");
+        std::fflush(stderr);
+    }
+
+    void finish(Clock::time_point start, long long first_step, RunResult& r,
+                const std::string& failure) {
+        r.steps = sim_.step_count() - first_step;
+        r.simulated_time = sim_.time();
+        r.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+        r.particle_steps_per_second =
+            r.wall_seconds > 0 ? r.steps * static_cast<double>(r.particles) / r.wall_seconds : 0;
+        nlohmann::json walls = nlohmann::json::array();
+        for (const auto& w : sim_.walls().bodies())
+            walls.push_back({{"name", w.name}, {"triangles", w.rest_mesh.triangles.size()},
+                             {"moving", w.moving()}});
+        nlohmann::json bodies = nlohmann::json::array();
+        for (const auto& b : sim_.bodies()) bodies.push_back(b.name);
+        const nlohmann::json summary = {
+            {"bolus_version", BOLUS_VERSION},
+            {"status", failure.empty() ? (r.finished ? "finished" : "stopped") : "failed"},
+            {"failure", failure},
+            {"scene", {{"name", scene_.name}, {"source", source_.name},
+                       {"overrides", source_.overrides}, {"text", source_.text}}},
+            {"resumed_from", resumed_from_.string()},
+            {"particles", r.particles},
+            {"particle_bodies", bodies},
+            {"wall_bodies", walls},
+            {"wall_samples", sim_.walls().size()},
+            {"threads", thread_count()},
+            {"smoothing_length", sim_.smoothing_length()},
+            {"sound_speed", sim_.sound_speed()},
+            {"steps", r.steps},
+            {"total_steps", sim_.step_count()},
+            {"simulated_time", r.simulated_time},
+            {"wall_seconds", r.wall_seconds},
+            {"particle_steps_per_second", r.particle_steps_per_second},
+            {"neighbour_rebuilds", sim_.neighbour_rebuilds()},
+            {"bytes_per_particle", sim_.bytes_per_particle()},
+        };
+        write_summary_json(dir_ / "summary.json", summary);
+    }
+
+    SceneSource source_;
+    RunOptions options_;
+    SceneConfig scene_;
+    Simulation sim_;
+    fs::path dir_;
+    PvdCollection pvd_;
+    ProbeTable probes_;
+    double end_time_ = 0;
+    double next_output_ = 0;
+    int frame_ = 0;
+    Clock::time_point last_checkpoint_wall_{}, last_progress_{};
+    long long progress_first_step_ = 0;
+    double progress_first_time_ = 0;
+    fs::path resumed_from_;
+
+    friend RunResult bolus::resume_run(const fs::path&, RunOptions);
+};
+
+}  // namespace
+
+RunResult run_scene(const SceneSource& source, const RunOptions& options) {
+    Session session(source, options, false);
+    return session.run();
+}
+
+RunResult resume_run(const fs::path& dir, RunOptions options) {
+    std::ifstream in(dir / "run.json");
+    if (!in)
+        throw InputError(fmt::format("{}: not a bolus run folder (no run.json)", dir.string()));
+    nlohmann::json run;
+    try {
+        run = nlohmann::json::parse(in);
+    } catch (const std::exception& e) {
+        throw InputError(fmt::format("{}: run.json is damaged: {}", (dir / "run.json").string(), e.what()));
+    }
+    const SceneSource source{run.at("scene_text"), run.at("scene_name"),
+                             run.at("base_dir").get<std::string>(),
+                             run.at("overrides").get<std::vector<std::string>>()};
+    options.out_dir = dir;
+    if (!options.end_time) options.end_time = run.at("end_time").get<double>();
+    Session session(source, options, true);
+    session.resume();
+    session.progress_first_step_ = session.sim_.step_count();
+    session.progress_first_time_ = session.sim_.time();
+    return session.run();
+}
+
+SceneSource read_scene_source(const std::string& file_or_builtin,
+                              std::vector<std::string> overrides) {
+    SceneSource s;
+    s.overrides = std::move(overrides);
+    if (fs::exists(file_or_builtin)) {
+        std::ifstream in(file_or_builtin, std::ios::binary);
+        std::ostringstream text;
+        text << in.rdbuf();
+        s.text = text.str();
+        s.name = file_or_builtin;
+        s.base_dir = fs::absolute(file_or_builtin).parent_path();
+        return s;
+    }
+    if (auto text = builtin_scene_text(file_or_builtin)) {
+        s.text = std::string(*text);
+        s.name = "builtin:" + file_or_builtin;
+        s.base_dir = fs::current_path();
+        return s;
+    }
+    std::string names;
+    for (const auto& n : builtin_scene_names()) names += (names.empty() ? "" : ", ") + n;
+    throw InputError(fmt::format("{}: no such scene file, and not a built-in scene (built-in: {})",
+                                 file_or_builtin, names));
+}
+
+}  // namespace bolus

@@ -1,0 +1,392 @@
+#include "bolus/sim/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "bolus/core/error.hpp"
+#include "bolus/core/parallel.hpp"
+#include "bolus/geometry/fill.hpp"
+#include "bolus/geometry/mesh_io.hpp"
+#include "bolus/geometry/shapes.hpp"
+#include "bolus/integrate/predictor_corrector.hpp"
+#include "bolus/physics/time_step.hpp"
+
+namespace bolus {
+namespace {
+
+Shape to_shape(const ShapeConfig& c) {
+    switch (c.kind) {
+        case ShapeConfig::Kind::box: return Box{c.min, c.max};
+        case ShapeConfig::Kind::sphere: return Sphere{c.center, c.radius};
+        case ShapeConfig::Kind::cylinder: return Cylinder{c.center, c.axis, c.radius, c.length};
+        case ShapeConfig::Kind::ellipsoid: return Ellipsoid{c.center, c.radii};
+        case ShapeConfig::Kind::torus: return Torus{c.center, c.axis, c.radius, c.minor_radius};
+        case ShapeConfig::Kind::mesh: break;
+    }
+    throw std::logic_error("to_shape: a mesh is not a primitive");
+}
+
+std::vector<Vec3> fill_region(const ShapeConfig& region, double dx) {
+    if (region.kind == ShapeConfig::Kind::mesh) {
+        TriangleMesh mesh = load_mesh(region.mesh_file, region.mesh_scale);
+        transform(mesh, 1.0, region.mesh_translate);
+        return fill_lattice(mesh, dx);
+    }
+    return fill_lattice(to_shape(region), dx);
+}
+
+}  // namespace
+
+void compute_pressure(const ParticleStore& store, const ParticleFields& f,
+                      const std::vector<ParticleBody>& bodies, std::span<const double> density,
+                      std::span<double> pressure) {
+    const auto body = store[f.body];
+    parallel_for(density.size(), [&](std::size_t i) {
+        pressure[i] = tait_pressure(density[i], bodies[body[i]].eos);
+    });
+}
+
+Simulation::Simulation(SceneConfig scene) : scene_(std::move(scene)) {
+    const SceneConfig& s = scene_;
+    h_ = s.h_over_dx * s.spacing;
+    support_ = 2 * h_;  // both kernels have support 2h
+    skin_ = s.skin * support_;
+    sound_speed_ = s.sound_speed ? *s.sound_speed : 10 * s.max_speed;  // eq. 4
+    box_ = PeriodicBox{s.domain_min, s.domain_max, s.periodic};
+
+    f_.position = store_.add<Vec3>({"position", "m", "particle centre"});
+    f_.velocity = store_.add<Vec3>({"velocity", "m/s", "particle velocity"});
+    f_.acceleration = store_.add<Vec3>({"acceleration", "m/s^2", "last evaluated acceleration"});
+    f_.previous_acceleration = store_.add<Vec3>(
+        {"previous_acceleration", "m/s^2", "the evaluation before (for the predictor)", false});
+    f_.density = store_.add<double>({"density", "kg/m^3", "mass density"});
+    f_.density_rate = store_.add<double>({"density_rate", "kg/m^3/s", "d rho / dt (eq. 1)"});
+    f_.previous_density_rate = store_.add<double>(
+        {"previous_density_rate", "kg/m^3/s", "the evaluation before (for the predictor)", false});
+    f_.pressure = store_.add<double>({"pressure", "Pa", "Tait pressure (eq. 3)", true, false});
+    f_.mass = store_.add<double>({"mass", "kg", "particle mass"});
+    f_.viscosity = store_.add<double>({"viscosity", "Pa s", "dynamic viscosity mu", false});
+    f_.rest_density = store_.add<double>({"rest_density", "kg/m^3", "rho0 of the body", false});
+    f_.id = store_.add<std::int32_t>({"id", "1", "particle number at the start, for tracking"});
+    f_.body = store_.add<std::int32_t>({"body", "1", "index of the particle's body"});
+
+    fill_bodies();
+    build_walls();
+
+    settings_.kernel = s.kernel;
+    settings_.h = h_;
+    settings_.spacing = s.spacing;
+    settings_.sound_speed = sound_speed_;
+    settings_.gravity = s.gravity + s.body_force;
+    settings_.penalty = PenaltyParams{s.penalty_strength * sound_speed_ * sound_speed_,
+                                      s.penalty_range * s.spacing, s.penalty_p1, s.penalty_p2};
+    settings_.density_diffusion = s.density_diffusion;
+    settings_.xsph = s.xsph;
+    settings_.box = box_;
+
+    // The first evaluation, at t = 0, gives the rates the first prediction uses.
+    rebuild_lists();
+    walls_.move_vertices(0);
+    walls_.update_samples(active_samples_);
+    evaluate(store_[f_.position], store_[f_.velocity], store_[f_.density], 0);
+    remember_rates();  // no earlier evaluation: the first prediction uses these rates as they are
+    dt_ = next_time_step();
+}
+
+void Simulation::fill_bodies() {
+    const SceneConfig& s = scene_;
+    const double dx = s.spacing, volume = dx * dx * dx;
+    const Vec3 g = s.gravity;
+    const double g_norm = norm(g);
+    for (const FluidConfig& fluid : s.fluids) {
+        const std::vector<Vec3> points = fill_region(fluid.region, dx);
+        if (points.empty())
+            throw InputError(fmt::format(
+                "{}: fluid '{}': its region holds no lattice point at spacing {} m (is the region "
+                "smaller than the spacing?)",
+                s.source_file, fluid.name, dx));
+        const std::int32_t body = static_cast<std::int32_t>(bodies_.size());
+        bodies_.push_back({fluid.name, TaitParams{fluid.density, sound_speed_, fluid.gamma},
+                           fluid.viscosity});
+        const std::size_t first = store_.append(points.size());
+        auto x = store_[f_.position];
+        auto v = store_[f_.velocity];
+        auto rho = store_[f_.density];
+        auto m = store_[f_.mass];
+        auto mu = store_[f_.viscosity];
+        auto rho0 = store_[f_.rest_density];
+        auto id = store_[f_.id];
+        auto b = store_[f_.body];
+        // Hydrostatic start: p = rho0 |g| (depth below the body's top), through Tait's inverse.
+        double top = -std::numeric_limits<double>::infinity();
+        const Vec3 up = g_norm > 0 ? -g / g_norm : Vec3{0, 0, 1};
+        for (const Vec3& p : points) top = std::max(top, dot(p, up));
+        top += 0.5 * dx;
+        for (std::size_t k = 0; k < points.size(); ++k) {
+            const std::size_t i = first + k;
+            x[i] = points[k];
+            v[i] = fluid.initial_velocity;
+            const double depth = top - dot(points[k], up);
+            rho[i] = fluid.hydrostatic_start && g_norm > 0
+                         ? tait_density(fluid.density * g_norm * depth, bodies_.back().eos)
+                         : fluid.density;
+            m[i] = fluid.density * volume;
+            mu[i] = fluid.viscosity;
+            rho0[i] = fluid.density;
+            id[i] = static_cast<std::int32_t>(i);
+            b[i] = body;
+        }
+    }
+    for (const Vec3& p : store_[f_.position]) {
+        for (int a = 0; a < 3; ++a)
+            if (p[a] < s.domain_min[a] || p[a] > s.domain_max[a])
+                throw InputError(fmt::format(
+                    "{}: a fluid particle at ({:.4g}, {:.4g}, {:.4g}) m lies outside "
+                    "simulation.domain_min/domain_max; enlarge the domain",
+                    s.source_file, p.x, p.y, p.z));
+    }
+}
+
+void Simulation::build_walls() {
+    for (const WallConfig& w : scene_.walls) {
+        WallBody body;
+        body.name = w.name;
+        if (w.source == WallConfig::Source::box) {
+            body.rest_mesh = make_box_mesh(w.box_min, w.box_max, w.box_open_faces, true);
+        } else {
+            body.rest_mesh = load_mesh(w.mesh_file, w.mesh_scale);
+            transform(body.rest_mesh, 1.0, w.mesh_translate);
+        }
+        body.rest_mesh.name = w.name;
+        body.flip_normals = w.flip_normals;
+        body.torque_point = w.torque_point;
+        if (w.motion.moving()) body.motion.emplace(w.motion);
+        walls_.add(std::move(body), 0.5 * scene_.spacing);
+    }
+    wall_view_.body_count = walls_.bodies().size();
+    for (const auto& b : walls_.bodies()) wall_view_.torque_points.push_back(b.torque_point);
+}
+
+bool Simulation::lists_need_rebuild() const {
+    if (rebuild_requested_) return true;
+    const auto x = store_[f_.position];
+    const bool periodic = box_.any();
+    const double particle = std::sqrt(parallel_max(x.size(), 0.0, [&](std::size_t i) {
+        const Vec3 d = periodic ? box_.separation(x[i], position_at_build_[i])
+                                : x[i] - position_at_build_[i];
+        return norm2(d);
+    }));
+    // The half-step positions reach up to dt/2 v further: count one step of travel as margin.
+    const double margin = max_speed() * dt_;
+    const double wall = walls_.max_displacement_since_build() + margin;
+    return 2 * (particle + margin) > skin_ || particle + margin + wall > skin_;
+}
+
+void Simulation::rebuild_lists() {
+    const double radius = support_ + skin_;
+    auto x = store_[f_.position];
+    if (box_.any()) parallel_for(x.size(), [&](std::size_t i) { x[i] = box_.wrap(x[i]); });
+
+    // Sort the particles by cell, so neighbours sit close in memory, then list pairs.
+    grid_.build(store_[f_.position], radius, box_);
+    const auto order = grid_.sorted();
+    store_.permute(order);
+    grid_.build(store_[f_.position], radius, box_);
+    pairs_.build(store_[f_.position], grid_, radius, box_);
+    const auto xs = store_[f_.position];
+    position_at_build_.assign(xs.begin(), xs.end());
+
+    // Wall samples: only those within reach of the particles' bounding box take part.
+    walls_.update_all_samples();
+    const WallSamples& ws = walls_.samples();
+    Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (const Vec3& p : xs) {
+        lo = cwise_min(lo, p);
+        hi = cwise_max(hi, p);
+    }
+    const Vec3 pad{radius, radius, radius};
+    lo -= pad;
+    hi += pad;
+    std::vector<Vec3> near_positions;
+    std::vector<std::uint32_t> near_ids;
+    for (std::uint32_t k = 0; k < ws.size(); ++k) {
+        const Vec3& p = ws.position[k];
+        bool inside = true;
+        for (int a = 0; a < 3; ++a)
+            inside = inside && (box_.periodic[a] || (p[a] >= lo[a] && p[a] <= hi[a]));
+        if (inside) {
+            near_positions.push_back(p);
+            near_ids.push_back(k);
+        }
+    }
+    wall_grid_.build(near_positions, radius, box_);
+    wall_pairs_.build_cross(xs, near_positions, near_ids, wall_grid_, radius, box_);
+    std::vector<char> used(ws.size(), 0);
+    for (std::uint32_t k : wall_pairs_.indices()) used[k] = 1;
+    active_samples_.clear();
+    for (std::uint32_t k = 0; k < ws.size(); ++k)
+        if (used[k]) active_samples_.push_back(k);
+    walls_.mark_built();
+    rebuild_requested_ = false;
+    ++rebuilds_;
+}
+
+void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
+                          std::span<const double> rho, double /*t*/) {
+    const std::size_t n = store_.size();
+    std::vector<double> pressure(n);
+    compute_pressure(store_, f_, bodies_, rho, pressure);
+    const WallSamples& ws = walls_.samples();
+    wall_view_.position = ws.position;
+    wall_view_.velocity = ws.velocity;
+    wall_view_.normal = ws.normal;
+    wall_view_.area = ws.area;
+    wall_view_.body = ws.body;
+    const ParticleView view{x, v, rho, pressure, store_[f_.mass], store_[f_.viscosity],
+                            store_[f_.rest_density]};
+    rates_.acceleration = store_[f_.acceleration];
+    rates_.density_rate = store_[f_.density_rate];
+    if (scene_.xsph > 0) xsph_drift_.assign(n, Vec3{});
+    rates_.xsph_drift = xsph_drift_;
+    evaluate_rates(view, pairs_, wall_view_, wall_pairs_, settings_, rates_);
+}
+
+void Simulation::step() {
+    if (lists_need_rebuild()) rebuild_lists();
+    const std::size_t n = store_.size();
+    const double dt = dt_;
+    half_position_.resize(n);
+    half_velocity_.resize(n);
+    half_density_.resize(n);
+
+    const IntegratorState state{store_[f_.position],     store_[f_.velocity],
+                                store_[f_.density],      store_[f_.acceleration],
+                                store_[f_.density_rate], store_[f_.previous_acceleration],
+                                store_[f_.previous_density_rate]};
+    predict_half_step(state, {half_position_, half_velocity_, half_density_}, dt);
+    remember_rates();
+    walls_.move_vertices(time_ + 0.5 * dt);
+    walls_.update_samples(active_samples_);
+    evaluate(half_position_, half_velocity_, half_density_, time_ + 0.5 * dt);
+    correct_full_step(state, dt, scene_.xsph > 0 ? std::span<const Vec3>(xsph_drift_)
+                                                 : std::span<const Vec3>());
+    time_ += dt;
+    ++step_;
+    walls_.move_vertices(time_);
+    compute_pressure(store_, f_, bodies_, store_[f_.density], store_[f_.pressure]);
+    check_state();
+    dt_ = next_time_step();
+    if (dt_ < scene_.min_time_step) {
+        const auto a = store_[f_.acceleration];
+        std::size_t worst = 0;
+        for (std::size_t i = 1; i < n; ++i)
+            if (norm2(a[i]) > norm2(a[worst])) worst = i;
+        fail(worst,
+             fmt::format("the time step collapsed to {:.3g} s (below simulation.min_time_step = "
+                         "{:.3g} s); this particle has the largest acceleration, {:.3g} m/s^2",
+                         dt_, scene_.min_time_step, norm(a[worst])),
+             "particles crushed into a wall (penalty.strength too high, or a wall moving "
+             "faster than max_speed), or an unstable pressure field (sound speed too low)");
+    }
+}
+
+void Simulation::remember_rates() {
+    const auto a = store_[f_.acceleration];
+    const auto d = store_[f_.density_rate];
+    std::copy(a.begin(), a.end(), store_[f_.previous_acceleration].begin());
+    std::copy(d.begin(), d.end(), store_[f_.previous_density_rate].begin());
+}
+
+double Simulation::next_time_step() const {
+    const auto rho = store_[f_.density];
+    const auto mu = store_[f_.viscosity];
+    const auto a = store_[f_.acceleration];
+    double xi = 0;
+    visit_kernel(scene_.kernel, h_, [&](auto k) { xi = std::decay_t<decltype(k)>::cleary_xi; });
+    const double c = sound_speed_, h = h_, courant = scene_.courant;
+    // min over particles as max of the inverse, which parallel_max provides.
+    const double inverse = parallel_max(rho.size(), 0.0, [&](std::size_t i) {
+        const double viscous = viscous_courant_step(h, c, xi, mu[i], rho[i], courant);  // eq. 5
+        const double force = force_step(h, norm(a[i]));
+        return 1.0 / std::min(viscous, force);
+    });
+    double dt = inverse > 0 ? 1.0 / inverse : courant * h / c;
+    if (walls_.size() > 0) dt = std::min(dt, penalty_time_step(settings_.penalty));
+    return dt;
+}
+
+void Simulation::check_state() const {
+    const auto x = store_[f_.position];
+    const auto v = store_[f_.velocity];
+    const auto rho = store_[f_.density];
+    const std::size_t n = x.size();
+    // The lowest index of a bad particle, so the report does not depend on the threads.
+    const double bad = -parallel_max(n, -static_cast<double>(n), [&](std::size_t i) {
+        bool ok = is_finite(x[i]) && is_finite(v[i]) && std::isfinite(rho[i]) && rho[i] > 0;
+        for (int a = 0; a < 3 && ok; ++a)
+            ok = box_.periodic[a] || (x[i][a] >= scene_.domain_min[a] && x[i][a] <= scene_.domain_max[a]);
+        return ok ? -static_cast<double>(n) : -static_cast<double>(i);
+    });
+    if (bad >= static_cast<double>(n)) return;
+    const std::size_t i = static_cast<std::size_t>(bad);
+    if (!is_finite(x[i]) || !is_finite(v[i]) || !std::isfinite(rho[i]))
+        fail(i, "its position, velocity or density is not finite (NaN or inf)",
+             "an unstable time step or material parameters (check courant, sound_speed, "
+             "penalty.strength)");
+    if (!(rho[i] > 0))
+        fail(i, fmt::format("its density became {:.4g} kg/m^3", rho[i]),
+             "extreme expansion: the sound speed is too low for the flow");
+    fail(i,
+         fmt::format("it left the domain at ({:.4g}, {:.4g}, {:.4g}) m", x[i].x, x[i].y, x[i].z),
+         "a leak through a wall (a wall thinner than penalty.range, a gap in a mesh, or normals "
+         "facing away from the fluid: try flip_normals), or a domain box that is too small");
+}
+
+void Simulation::fail(std::size_t i, const std::string& what, const std::string& cause) const {
+    const auto id = store_[f_.id];
+    const auto body = store_[f_.body];
+    throw NumericalError(fmt::format(
+        "at t = {:.6g} s (step {}): particle {} of body '{}': {}.\n  likely cause: {}", time_,
+        step_, id[i], bodies_[body[i]].name, what, cause));
+}
+
+double Simulation::kinetic_energy() const {
+    const auto v = store_[f_.velocity];
+    const auto m = store_[f_.mass];
+    return parallel_sum(v.size(), [&](std::size_t i) { return 0.5 * m[i] * norm2(v[i]); });
+}
+
+double Simulation::max_speed() const {
+    const auto v = store_[f_.velocity];
+    return std::sqrt(parallel_max(v.size(), 0.0, [&](std::size_t i) { return norm2(v[i]); }));
+}
+
+double Simulation::total_mass() const {
+    double total = 0;
+    for (double m : store_[f_.mass]) total += m;
+    return total;
+}
+
+std::size_t Simulation::bytes_per_particle() const {
+    const std::size_t n = std::max<std::size_t>(store_.size(), 1);
+    const std::size_t scratch = 3 * sizeof(Vec3) + 2 * sizeof(double) + sizeof(Vec3);  // half, build
+    return store_.bytes_per_particle() + scratch + (pairs_.bytes() + wall_pairs_.bytes()) / n;
+}
+
+nlohmann::json Simulation::checkpoint_state() const {
+    return {{"time", time_}, {"dt", dt_}, {"step", step_}, {"rebuilds", rebuilds_}};
+}
+
+void Simulation::restore(const nlohmann::json& state) {
+    time_ = state.at("time").get<double>();
+    dt_ = state.at("dt").get<double>();
+    step_ = state.at("step").get<long long>();
+    rebuilds_ = state.at("rebuilds").get<std::size_t>();
+    walls_.move_vertices(time_);
+    rebuild_requested_ = true;
+}
+
+}  // namespace bolus

@@ -1,0 +1,119 @@
+// Simulation: the particles, the walls and the time loop of one scene.
+//
+// Data flows one way through a step: neighbour upkeep (sort + lists, only when the skin is
+// used up) -> walls moved to the half step -> predict -> rates (physics/rates.hpp) -> correct
+// (integrate/predictor_corrector.hpp) -> checks -> next time step. Output, probes and
+// checkpoints are the Runner's business (sim/runner.hpp).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "bolus/neighbours/neighbour_list.hpp"
+#include "bolus/particles/particle_store.hpp"
+#include "bolus/physics/rates.hpp"
+#include "bolus/physics/tait.hpp"
+#include "bolus/scene/scene_config.hpp"
+#include "bolus/sim/walls.hpp"
+
+namespace bolus {
+
+// Handles of the fields every simulation declares.
+struct ParticleFields {
+    FieldId<Vec3> position, velocity, acceleration, previous_acceleration;
+    FieldId<double> density, density_rate, previous_density_rate, pressure, mass, viscosity, rest_density;
+    FieldId<std::int32_t> id, body;
+};
+
+// A body of particles (one fluid region); its index is the particle field `body`.
+struct ParticleBody {
+    std::string name;
+    TaitParams eos;
+    double viscosity;
+};
+
+class Simulation {
+public:
+    explicit Simulation(SceneConfig scene);
+
+    // Advances one time step.
+    void step();
+
+    double time() const { return time_; }
+    double time_step() const { return dt_; }
+    long long step_count() const { return step_; }
+    const SceneConfig& scene() const { return scene_; }
+    double sound_speed() const { return sound_speed_; }
+    double smoothing_length() const { return h_; }
+
+    ParticleStore& particles() { return store_; }
+    const ParticleStore& particles() const { return store_; }
+    const ParticleFields& fields() const { return f_; }
+    const std::vector<ParticleBody>& bodies() const { return bodies_; }
+    const Walls& walls() const { return walls_; }
+    // Reaction force and torque (about each body's torque point) of the last evaluation.
+    const std::vector<Vec3>& wall_force() const { return rates_.wall_force; }
+    const std::vector<Vec3>& wall_torque() const { return rates_.wall_torque; }
+
+    double kinetic_energy() const;
+    double max_speed() const;
+    double total_mass() const;
+    std::size_t neighbour_rebuilds() const { return rebuilds_; }
+    std::size_t pair_count() const { return pairs_.pair_count(); }
+    std::size_t bytes_per_particle() const;
+
+    // State that, with the checkpointed fields, continues the run bitwise.
+    nlohmann::json checkpoint_state() const;
+    void restore(const nlohmann::json& state);
+    // Makes the next step rebuild the neighbour lists (done at every checkpoint, so that a run
+    // resumed from it and the uninterrupted run sort and list the particles identically).
+    void request_rebuild() { rebuild_requested_ = true; }
+
+private:
+    void fill_bodies();
+    void build_walls();
+    bool lists_need_rebuild() const;
+    void rebuild_lists();
+    void evaluate(std::span<const Vec3> x, std::span<const Vec3> v, std::span<const double> rho,
+                  double t);
+    void remember_rates();
+    double next_time_step() const;
+    void check_state() const;
+    [[noreturn]] void fail(std::size_t i, const std::string& what, const std::string& cause) const;
+
+    SceneConfig scene_;
+    ParticleStore store_;
+    ParticleFields f_;
+    std::vector<ParticleBody> bodies_;
+    Walls walls_;
+
+    double h_ = 0, sound_speed_ = 0, support_ = 0, skin_ = 0;
+    RateSettings settings_;
+    PeriodicBox box_;
+
+    CellGrid grid_, wall_grid_;
+    NeighbourLists pairs_, wall_pairs_;
+    std::vector<std::uint32_t> active_samples_;
+    std::vector<Vec3> position_at_build_;
+    bool rebuild_requested_ = true;
+    std::size_t rebuilds_ = 0;
+
+    // Half-step state and scratch, not fields: they live within one step.
+    std::vector<Vec3> half_position_, half_velocity_, xsph_drift_;
+    std::vector<double> half_density_;
+    WallView wall_view_;
+    Rates rates_;
+
+    double time_ = 0, dt_ = 0;
+    long long step_ = 0;
+};
+
+// Builds the reference pressure P(rho) for every particle (Tait, eq. 3).
+void compute_pressure(const ParticleStore& store, const ParticleFields& f,
+                      const std::vector<ParticleBody>& bodies, std::span<const double> density,
+                      std::span<double> pressure);
+
+}  // namespace bolus

@@ -1,0 +1,75 @@
+// Wall bodies and their surface samples.
+//
+// A wall body is a triangle mesh (open or closed) that moves rigidly (or, later, deforms).
+// Its surface is sampled at about the particle spacing; each sample is a triangle and
+// barycentric coordinates, so it follows the mesh wherever its vertices go. Samples carry
+// their position, velocity (for no-slip), unit normal (the side the fluid is on) and the
+// area they stand for (for the penalty's tangential weight).
+//
+// Cost: a mouth has ~10^5 wall samples for ~3x10^4 food particles. Only the samples near
+// particles (listed at the last neighbour build) are updated each step; the rest cost only
+// the vertex update of their body.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "bolus/core/vec3.hpp"
+#include "bolus/geometry/triangle_mesh.hpp"
+#include "bolus/motion/rigid_motion.hpp"
+
+namespace bolus {
+
+struct WallBody {
+    std::string name;
+    TriangleMesh rest_mesh;             // the mesh at t = 0
+    std::vector<Vec3> vertices;         // current vertex positions
+    std::vector<Vec3> vertex_velocity;  // current vertex velocities
+    std::optional<RigidMotion> motion;  // none: fixed
+    bool flip_normals = false;
+    Vec3 torque_point{0, 0, 0};
+    std::vector<Vec3> vertices_at_build;  // where the vertices were at the last list build
+
+    bool moving() const { return motion.has_value(); }
+};
+
+// All wall samples of all bodies, as a structure of arrays.
+struct WallSamples {
+    std::vector<std::uint32_t> body, triangle;
+    std::vector<double> b1, b2, area;
+    std::vector<Vec3> position, velocity, normal;
+
+    std::size_t size() const { return body.size(); }
+};
+
+class Walls {
+public:
+    // Adds a body and samples its surface at `spacing`.
+    void add(WallBody body, double spacing);
+
+    // Moves every moving body's vertices (and their velocities) to time t.
+    void move_vertices(double t);
+    // Recomputes position, velocity and normal of the listed samples from their vertices.
+    void update_samples(std::span<const std::uint32_t> samples);
+    void update_all_samples();
+
+    // The largest distance any wall point has moved since mark_built() (bounds every sample:
+    // a sample is a convex combination of its triangle's vertices).
+    double max_displacement_since_build() const;
+    void mark_built();
+
+    const std::vector<WallBody>& bodies() const { return bodies_; }
+    const WallSamples& samples() const { return samples_; }
+    std::size_t size() const { return samples_.size(); }
+
+private:
+    void update_sample(std::size_t s);
+
+    std::vector<WallBody> bodies_;
+    WallSamples samples_;
+};
+
+}  // namespace bolus

@@ -1,0 +1,359 @@
+// The fluid validation cases (../shared/validation/README.md): hydrostatic tank, dam break
+// against Koshizuka & Oka (1996) and Martin & Moyce (1952), Poiseuille and Couette flow
+// between walls (these pin down Cleary's xi), a rotating paddle that must not leak, and exact
+// mass conservation.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "bolus/core/error.hpp"
+#include "bolus/sim/simulation.hpp"
+#include "bolus/validation/validation.hpp"
+
+namespace bolus {
+namespace {
+
+constexpr double g = 9.81;
+
+ShapeConfig box_region(Vec3 min, Vec3 max) {
+    ShapeConfig s;
+    s.kind = ShapeConfig::Kind::box;
+    s.min = min;
+    s.max = max;
+    return s;
+}
+
+WallConfig box_wall(std::string name, Vec3 min, Vec3 max, std::vector<std::string> open) {
+    WallConfig w;
+    w.name = std::move(name);
+    w.source = WallConfig::Source::box;
+    w.box_min = min;
+    w.box_max = max;
+    w.box_open_faces = std::move(open);
+    return w;
+}
+
+void run_until(Simulation& sim, double t_end) {
+    while (sim.time() < t_end) sim.step();
+}
+
+struct Table {
+    std::vector<double> t, z;
+};
+
+Table read_front_csv(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    if (!in) throw InputError(fmt::format("{}: cannot read the reference data", file.string()));
+    Table table;
+    std::string line;
+    bool header = false;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        if (!header) {
+            header = true;
+            continue;
+        }
+        std::replace(line.begin(), line.end(), ',', ' ');
+        std::istringstream row(line);
+        double t, z;
+        if (row >> t >> z) {
+            table.t.push_back(t);
+            table.z.push_back(z);
+        }
+    }
+    return table;
+}
+
+}  // namespace
+
+CaseResult validate_hydrostatic(CaseSize size) {
+    const double dx = size == CaseSize::quick ? 0.01 : 0.005;
+    const double H = 0.2;
+    SceneConfig s;
+    s.name = "hydrostatic";
+    s.source_file = "validation:hydrostatic";
+    s.spacing = dx;
+    s.max_speed = std::sqrt(2 * g * H);
+    s.domain_min = {-0.05, -0.05, -0.05};
+    s.domain_max = {0.15, 0.15, 0.4};
+    FluidConfig water;
+    water.name = "water";
+    water.viscosity = 0.05;  // damps the start-up acoustic waves; statics do not depend on it
+    water.region = box_region({0, 0, 0}, {0.1, 0.1, H});
+    s.fluids.push_back(water);
+    s.walls.push_back(box_wall("tank", {0, 0, 0}, {0.1, 0.1, 0.3}, {"+z"}));
+    Simulation sim(s);
+    run_until(sim, 1.0);
+
+    // Bottom layer pressure against rho0 g (H_surface - z), the surface at the top layer + dx/2.
+    const auto x = sim.particles()[sim.fields().position];
+    const auto p = sim.particles()[sim.fields().pressure];
+    double z_min = 1e300, z_max = -1e300;
+    for (const Vec3& xi : x) {
+        z_min = std::min(z_min, xi.z);
+        z_max = std::max(z_max, xi.z);
+    }
+    double p_sum = 0, z_sum = 0;
+    int count = 0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+        if (x[i].z < z_min + 0.5 * dx) {
+            p_sum += p[i];
+            z_sum += x[i].z;
+            ++count;
+        }
+    const double surface = z_max + 0.5 * dx;
+    const double measured = p_sum / count, expected = 1000 * g * (surface - z_sum / count);
+    CaseResult r{"hydrostatic", "bottom-layer pressure error", 100 * std::abs(measured - expected) / expected, 2.0, "%",
+                 fmt::format("p = {:.1f} Pa, rho g (H - z) = {:.1f} Pa, {} particles, t = {:.2f} s",
+                             measured, expected, x.size(), sim.time())};
+    return r;
+}
+
+CaseResult validate_dam_break(CaseSize size, const std::filesystem::path& shared_dir) {
+    const double a = 0.1;  // column width; height 2a (n^2 = 2)
+    const double dx = size == CaseSize::quick ? a / 20 : a / 40;
+    const double depth = 10 * dx;  // periodic in y: a 2-D dam break
+    SceneConfig s;
+    s.name = "dam-break";
+    s.source_file = "validation:dam-break";
+    s.spacing = dx;
+    s.max_speed = std::sqrt(2 * g * 2 * a);
+    s.domain_min = {-a, 0, -a};
+    s.domain_max = {6 * a, depth, 4 * a};
+    s.periodic = {false, true, false};
+    FluidConfig water;
+    water.name = "water";
+    water.region = box_region({0, 0, 0}, {a, depth, 2 * a});
+    s.fluids.push_back(water);
+    s.walls.push_back(box_wall("tank", {0, 0, 0}, {5 * a, depth, 3 * a}, {"-y", "+y", "+z"}));
+    Simulation sim(s);
+
+    const Table ko = read_front_csv(shared_dir / "koshizuka_oka_1996_front.csv");
+    const Table mm = read_front_csv(shared_dir / "martin_moyce_1952_n2_2_a225in.csv");
+    const double time_scale = std::sqrt(2 * g / a);  // T = t sqrt(2 g / a)
+    auto front = [&] {
+        double xf = 0;
+        for (const Vec3& xi : sim.particles()[sim.fields().position]) xf = std::max(xf, xi.x);
+        return (xf + 0.5 * dx) / a;
+    };
+    // Walk through the reference times T <= 3 in order, recording the simulated front at each.
+    struct Point {
+        double T, z_ref, z_sim;
+        const char* source;
+    };
+    std::vector<Point> points;
+    for (std::size_t k = 0; k < ko.t.size(); ++k)
+        if (ko.t[k] > 0.3 && ko.t[k] <= 3.0) points.push_back({ko.t[k], ko.z[k], 0, "K&O"});
+    for (std::size_t k = 0; k < mm.t.size(); ++k)
+        if (mm.t[k] <= 3.0) points.push_back({mm.t[k], mm.z[k], 0, "M&M"});
+    std::sort(points.begin(), points.end(), [](auto& p, auto& q) { return p.T < q.T; });
+    for (Point& pt : points) {
+        run_until(sim, pt.T / time_scale);
+        pt.z_sim = front();
+    }
+    double worst = 0;
+    std::string detail;
+    for (const Point& pt : points) {
+        const double err = 100 * std::abs(pt.z_sim - pt.z_ref) / pt.z_ref;
+        worst = std::max(worst, err);
+        detail += fmt::format("{} T={:.2f}: Z={:.3f} ref {:.3f} ({:+.1f} %); ", pt.source, pt.T,
+                              pt.z_sim, pt.z_ref, 100 * (pt.z_sim - pt.z_ref) / pt.z_ref);
+    }
+    detail += fmt::format("{} particles", sim.particles().size());
+    return {"dam-break", "surge-front error, T <= 3", worst, 10.0, "%", detail};
+}
+
+namespace {
+
+// Channel between walls at z = 0 and z = L, periodic in x and y: Poiseuille (body force) or
+// Couette (top wall moving at V). Returns the largest deviation from `exact` over slices,
+// as a fraction of `scale`.
+struct ChannelResult {
+    double error;
+    std::string detail;
+};
+
+template <class Exact>
+ChannelResult run_channel(double L, int layers, double mu, Vec3 body_force, double wall_speed,
+                          double max_speed, double t_end, Exact exact, double scale) {
+    const double dx = L / layers;
+    const double width = 10 * dx;
+    SceneConfig s;
+    s.name = "channel";
+    s.source_file = "validation:channel";
+    s.spacing = dx;
+    s.gravity = {0, 0, 0};
+    s.body_force = body_force;
+    s.max_speed = max_speed;
+    s.domain_min = {0, 0, -L};
+    s.domain_max = {width, width, 2 * L};
+    s.periodic = {true, true, false};
+    FluidConfig f;
+    f.name = "fluid";
+    f.viscosity = mu;
+    f.hydrostatic_start = false;
+    f.region = box_region({0, 0, 0}, {width, width, L});
+    s.fluids.push_back(f);
+    s.walls.push_back(box_wall("bottom", {0, 0, 0}, {width, width, L}, {"-x", "+x", "-y", "+y", "+z"}));
+    WallConfig top = box_wall("top", {0, 0, 0}, {width, width, L}, {"-x", "+x", "-y", "+y", "-z"});
+    if (wall_speed != 0) {
+        top.motion.translation[0].kind = ProfileConfig::Kind::ramp;
+        top.motion.translation[0].rate = wall_speed;
+    }
+    s.walls.push_back(top);
+    Simulation sim(s);
+    run_until(sim, t_end);
+
+    const auto x = sim.particles()[sim.fields().position];
+    const auto v = sim.particles()[sim.fields().velocity];
+    std::vector<double> sum(layers, 0);
+    std::vector<int> count(layers, 0);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        const int k = std::clamp(static_cast<int>(x[i].z / dx), 0, layers - 1);
+        sum[k] += v[i].x;
+        ++count[k];
+    }
+    double worst = 0;
+    std::string detail;
+    for (int k = 0; k < layers; ++k) {
+        if (count[k] == 0) continue;
+        const double z = (k + 0.5) * dx, u = sum[k] / count[k];
+        worst = std::max(worst, std::abs(u - exact(z)) / scale);
+        if (k % std::max(1, layers / 5) == 0 || k == layers - 1)
+            detail += fmt::format("z/L={:.3f}: u={:.4g} exact {:.4g}; ", z / L, u, exact(z));
+    }
+    detail += fmt::format("{} particles, t = {:.3g} s", x.size(), sim.time());
+    return {worst, detail};
+}
+
+}  // namespace
+
+CaseResult validate_poiseuille(CaseSize size) {
+    const double L = 0.02, rho = 1000, mu = 1.0, nu = mu / rho, u_max = 0.01;
+    const double f = 8 * nu * u_max / (L * L);  // u(z) = f z (L - z) / (2 nu)
+    const int layers = size == CaseSize::quick ? 16 : 32;
+    const double t_end = 6 * L * L / (std::numbers::pi * std::numbers::pi * nu);
+    const auto r = run_channel(
+        L, layers, mu, {f, 0, 0}, 0, u_max, t_end,
+        [&](double z) { return f * z * (L - z) / (2 * nu); }, u_max);
+    return {"poiseuille", "velocity profile error (of u_max)", 100 * r.error, 3.0, "%", r.detail};
+}
+
+CaseResult validate_couette(CaseSize size) {
+    const double L = 0.02, rho = 1000, mu = 1.0, nu = mu / rho, V = 0.01;
+    const int layers = size == CaseSize::quick ? 16 : 32;
+    const double t_end = 6 * L * L / (std::numbers::pi * std::numbers::pi * nu);
+    const auto r = run_channel(
+        L, layers, mu, {0, 0, 0}, V, V, t_end, [&](double z) { return V * z / L; }, V);
+    return {"couette", "velocity profile error (of V)", 100 * r.error, 3.0, "%", r.detail};
+}
+
+CaseResult validate_paddle_leak(CaseSize size) {
+    const double dx = size == CaseSize::quick ? 0.01 : 0.005;
+    SceneConfig s;
+    s.name = "paddle";
+    s.source_file = "validation:paddle";
+    s.spacing = dx;
+    s.domain_min = {-0.1, -0.1, -0.1};
+    s.domain_max = {0.4, 0.2, 0.6};
+    const double Lx = 0.3, Ly = 0.1, Lz = 0.3;
+    FluidConfig water;
+    water.name = "water";
+    water.region = box_region({0, 0, 0}, {Lx, Ly, 0.12});
+    s.fluids.push_back(water);
+    s.walls.push_back(box_wall("tank", {0, 0, 0}, {Lx, Ly, Lz}, {"+z"}));
+    // A closed paddle, 3 dx thick, swinging +-40 degrees about a horizontal axis twice a second.
+    WallConfig paddle = box_wall("paddle", {0.15 - 1.5 * dx, 0, 0.03}, {0.15 + 1.5 * dx, Ly, 0.22}, {});
+    paddle.flip_normals = true;  // a solid: the fluid is outside, normals point out
+    paddle.motion.pivot = {0.15, 0.5 * Ly, 0.22};
+    paddle.motion.axis = {0, 1, 0};
+    paddle.motion.angle.kind = ProfileConfig::Kind::sinusoid;
+    paddle.motion.angle.amplitude = 40 * std::numbers::pi / 180;
+    paddle.motion.angle.period = 0.5;
+    paddle.torque_point = paddle.motion.pivot;
+    s.walls.push_back(paddle);
+    // Tip speed: omega_max * arm = (2 pi / T) A * 0.19 m.
+    s.max_speed = 2 * std::numbers::pi / 0.5 * paddle.motion.angle.amplitude * 0.19 + std::sqrt(2 * g * 0.12);
+    Simulation sim(s);
+
+    const RigidMotion motion(paddle.motion);
+    int worst = 0;
+    std::string detail;
+    for (double t = 0.1; t <= 1.0 + 1e-9; t += 0.1) {
+        run_until(sim, t);
+        const Pose pose = motion.pose(sim.time());
+        const Mat3 back = transpose(pose.rotation);
+        int leaked = 0;
+        for (const Vec3& x : sim.particles()[sim.fields().position]) {
+            const bool outside_tank = x.x < -0.5 * dx || x.x > Lx + 0.5 * dx || x.y < -0.5 * dx ||
+                                      x.y > Ly + 0.5 * dx || x.z < -0.5 * dx;
+            // In the paddle's own frame: inside its box, shrunk by a quarter spacing.
+            const Vec3 local = back * (x - pose.pivot - pose.translation) + pose.pivot;
+            const bool in_paddle = std::abs(local.x - 0.15) < 1.25 * dx && local.z > 0.03 + 0.25 * dx &&
+                                   local.z < 0.22 - 0.25 * dx;
+            if (outside_tank || in_paddle) ++leaked;
+        }
+        worst = std::max(worst, leaked);
+    }
+    detail = fmt::format("{} particles, {} steps, paddle tip {:.2f} m/s", sim.particles().size(),
+                         sim.step_count(), 2 * std::numbers::pi / 0.5 * paddle.motion.angle.amplitude * 0.19);
+    return {"paddle-leak", "particles through a wall (worst of 10 times)", static_cast<double>(worst), 0,
+            "particles", detail};
+}
+
+CaseResult validate_mass_conservation(CaseSize size) {
+    const double dx = size == CaseSize::quick ? 0.01 : 0.005;
+    SceneConfig s;
+    s.name = "mass";
+    s.source_file = "validation:mass";
+    s.spacing = dx;
+    s.max_speed = std::sqrt(2 * g * 0.2);
+    s.domain_min = {-0.1, -0.1, -0.1};
+    s.domain_max = {0.6, 0.2, 0.5};
+    FluidConfig water;
+    water.region = box_region({0, 0, 0}, {0.1, 0.1, 0.2});
+    s.fluids.push_back(water);
+    s.walls.push_back(box_wall("tank", {0, 0, 0}, {0.5, 0.1, 0.4}, {"+z"}));
+    Simulation sim(s);
+    const double m0 = sim.total_mass();
+    const std::size_t n0 = sim.particles().size();
+    run_until(sim, 0.3);
+    const double m1 = sim.total_mass();
+    return {"mass", "relative change of total mass", std::abs(m1 - m0) / m0, 0.0, "",
+            fmt::format("{} -> {} particles, mass {:.17g} -> {:.17g} kg", n0, sim.particles().size(), m0, m1)};
+}
+
+std::filesystem::path shared_validation_dir() {
+    if (const char* env = std::getenv("BOLUS_SHARED_DIR")) return std::filesystem::path(env) / "validation";
+    return std::filesystem::path(BOLUS_SOURCE_DIR) / ".." / "shared" / "validation";
+}
+
+std::vector<CaseResult> run_validation(const std::string& group, bool full,
+                                       const std::filesystem::path& /*out_dir*/) {
+    const CaseSize size = full ? CaseSize::full : CaseSize::quick;
+    if (group == "fluid") {
+        return {validate_hydrostatic(size), validate_dam_break(size, shared_validation_dir()),
+                validate_poiseuille(size), validate_couette(size), validate_paddle_leak(size),
+                validate_mass_conservation(size)};
+    }
+    throw InputError(fmt::format("bolus validate: unknown group '{}' (groups: fluid)", group));
+}
+
+bool print_validation(const std::vector<CaseResult>& results, std::FILE* out) {
+    bool all = true;
+    fmt::print(out, "{:<14} {:<46} {:>12} {:>12}  {}\n", "case", "quantity", "measured", "tolerance", "result");
+    for (const auto& r : results) {
+        all = all && r.passed();
+        fmt::print(out, "{:<14} {:<46} {:>10.4g} {:<2}{:>10.4g} {:<2} {}\n", r.name, r.quantity,
+                   r.measured, r.unit.substr(0, 2), r.tolerance, r.unit.substr(0, 2),
+                   r.passed() ? "pass" : "FAIL");
+        fmt::print(out, "    {}\n", r.detail);
+    }
+    fmt::print(out, "{}\n", all ? "all cases passed" : "some cases FAILED");
+    return all;
+}
+
+}  // namespace bolus

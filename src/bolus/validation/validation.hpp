@@ -1,0 +1,42 @@
+// Validation cases: each runs a small simulation, measures one quantity and compares it with
+// an analytic or measured reference (../shared/validation/README.md gives the tolerances).
+// `bolus validate GROUP` prints them; tests/validation_*_test.cpp runs the same cases.
+#pragma once
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace bolus {
+
+struct CaseResult {
+    std::string name;       // e.g. "hydrostatic"
+    std::string quantity;   // what was measured, in words
+    double measured = 0;    // the error, in the unit of `tolerance`
+    double tolerance = 0;
+    std::string unit;       // "%", "particles", ...
+    std::string detail;     // what the numbers were
+    bool passed() const { return measured <= tolerance; }
+};
+
+// Size of a case: quick runs in seconds (ctest), full at a finer spacing (bolus validate --full).
+enum class CaseSize { quick, full };
+
+CaseResult validate_hydrostatic(CaseSize size);
+CaseResult validate_dam_break(CaseSize size, const std::filesystem::path& shared_dir);
+CaseResult validate_poiseuille(CaseSize size);
+CaseResult validate_couette(CaseSize size);
+CaseResult validate_paddle_leak(CaseSize size);
+CaseResult validate_mass_conservation(CaseSize size);
+
+// All cases of a group ("fluid"); throws InputError for an unknown group.
+std::vector<CaseResult> run_validation(const std::string& group, bool full,
+                                       const std::filesystem::path& out_dir);
+// Prints a table; returns true when every case passed.
+bool print_validation(const std::vector<CaseResult>& results, std::FILE* out);
+
+// Where ../shared/validation is: $BOLUS_SHARED_DIR, else ../shared beside the source tree.
+std::filesystem::path shared_validation_dir();
+
+}  // namespace bolus

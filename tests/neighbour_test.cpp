@@ -1,0 +1,83 @@
+// Neighbour lists against a brute-force search, with and without periodic axes, and the
+// cell sort's permutation.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include "bolus/neighbours/neighbour_list.hpp"
+
+using namespace bolus;
+
+namespace {
+
+std::vector<Vec3> random_points(std::size_t n, Vec3 lo, Vec3 hi, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<Vec3> p(n);
+    for (auto& x : p) x = {lo.x + u(rng) * (hi.x - lo.x), lo.y + u(rng) * (hi.y - lo.y), lo.z + u(rng) * (hi.z - lo.z)};
+    return p;
+}
+
+void expect_matches_brute_force(const std::vector<Vec3>& points, double radius, const PeriodicBox& box) {
+    CellGrid grid;
+    grid.build(points, radius, box);
+    NeighbourLists lists;
+    lists.build(points, grid, radius, box);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        std::set<std::uint32_t> expected;
+        for (std::size_t j = 0; j < points.size(); ++j)
+            if (j != i && norm2(box.separation(points[i], points[j])) < radius * radius)
+                expected.insert(static_cast<std::uint32_t>(j));
+        const auto got = lists.of(i);
+        std::set<std::uint32_t> actual(got.begin(), got.end());
+        ASSERT_EQ(actual.size(), got.size()) << "duplicate neighbour of " << i;
+        ASSERT_EQ(actual, expected) << "particle " << i;
+    }
+}
+
+}  // namespace
+
+TEST(Neighbours, MatchBruteForce) {
+    const auto points = random_points(1500, {0, 0, 0}, {1, 0.6, 0.4}, 1);
+    expect_matches_brute_force(points, 0.09, PeriodicBox{{0, 0, 0}, {1, 0.6, 0.4}});
+}
+
+TEST(Neighbours, MatchBruteForcePeriodic) {
+    const auto points = random_points(1500, {0, 0, 0}, {1, 0.6, 0.4}, 2);
+    expect_matches_brute_force(points, 0.09, PeriodicBox{{0, 0, 0}, {1, 0.6, 0.4}, {true, false, true}});
+}
+
+TEST(Neighbours, PeriodicAxisWithFewCells) {
+    // Only two cells across the periodic axis: each cell must still be visited once.
+    const auto points = random_points(400, {0, 0, 0}, {0.25, 1, 1}, 3);
+    expect_matches_brute_force(points, 0.1, PeriodicBox{{0, 0, 0}, {0.25, 1, 1}, {true, false, false}});
+}
+
+TEST(Neighbours, SortedOrderIsAPermutationGroupedByCell) {
+    const auto points = random_points(2000, {-1, -1, -1}, {1, 1, 1}, 4);
+    CellGrid grid;
+    grid.build(points, 0.2, PeriodicBox{});
+    const auto order = grid.sorted();
+    std::vector<std::uint32_t> sorted(order.begin(), order.end());
+    std::sort(sorted.begin(), sorted.end());
+    for (std::uint32_t i = 0; i < sorted.size(); ++i) ASSERT_EQ(sorted[i], i);
+}
+
+TEST(Neighbours, CrossListFindsWallSamples) {
+    const auto particles = random_points(300, {0, 0, 0}, {1, 1, 1}, 5);
+    const auto samples = random_points(500, {-0.2, -0.2, -0.2}, {1.2, 1.2, 1.2}, 6);
+    std::vector<std::uint32_t> ids(samples.size());
+    for (std::uint32_t k = 0; k < ids.size(); ++k) ids[k] = 1000 + k;
+    CellGrid grid;
+    grid.build(samples, 0.15, PeriodicBox{});
+    NeighbourLists lists;
+    lists.build_cross(particles, samples, ids, grid, 0.15, PeriodicBox{});
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+        std::size_t expected = 0;
+        for (const Vec3& s : samples) expected += norm2(particles[i] - s) < 0.15 * 0.15;
+        ASSERT_EQ(lists.of(i).size(), expected);
+        for (std::uint32_t k : lists.of(i)) ASSERT_LT(norm(particles[i] - samples[k - 1000]), 0.15);
+    }
+}

@@ -1,0 +1,151 @@
+// Reference values and invariants of the per-pair physics: Tait EOS, the wall penalty, the
+// time-step rule, and the pair sums (momentum conservation, rest state).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "bolus/physics/fluid_pair.hpp"
+#include "bolus/physics/rates.hpp"
+#include "bolus/physics/tait.hpp"
+#include "bolus/physics/time_step.hpp"
+#include "bolus/physics/wall_penalty.hpp"
+
+using namespace bolus;
+
+TEST(Tait, ReferenceValues) {
+    const TaitParams p{1000, 20, 7};
+    EXPECT_DOUBLE_EQ(tait_pressure(1000, p), 0.0);
+    // P0 = rho0 c^2 / gamma; at 1 % compression P = P0 (1.01^7 - 1).
+    EXPECT_NEAR(tait_pressure(1010, p), 1000 * 400 / 7.0 * (std::pow(1.01, 7) - 1), 1e-9);
+    EXPECT_NEAR(tait_density(tait_pressure(1003, p), p), 1003, 1e-9);
+    const TaitParams q{1000, 20, 3.5};
+    EXPECT_NEAR(tait_pressure(1010, q), 1000 * 400 / 3.5 * (std::pow(1.01, 3.5) - 1), 1e-9);
+}
+
+TEST(WallPenalty, ShapeAndRange) {
+    const PenaltyParams p{2.0, 0.01, 12, 4};
+    EXPECT_EQ(penalty_acceleration(0.01, p), 0.0);
+    EXPECT_EQ(penalty_acceleration(0.02, p), 0.0);
+    // Repulsive and growing as the particle closes in; capped (finite) behind the wall.
+    double last = 0;
+    for (double d = 0.0099; d > 0.0051; d -= 0.0002) {
+        const double a = penalty_acceleration(d, p);
+        EXPECT_GT(a, last);
+        last = a;
+    }
+    const double at_half = penalty_acceleration(0.005, p);
+    EXPECT_NEAR(at_half, 2.0 / 0.005 * (std::pow(2.0, 12) - std::pow(2.0, 4)), 1e-6 * at_half);
+    EXPECT_EQ(penalty_acceleration(-0.003, p), at_half);
+}
+
+TEST(WallPenalty, TangentialWeightSumsToOneOverAPlane) {
+    // Samples on a square grid of spacing ds, each standing for ds^2: the weights sum to ~1.
+    for (double ds : {0.3, 0.5, 0.8}) {
+        double sum = 0;
+        for (int i = -20; i <= 20; ++i)
+            for (int j = -20; j <= 20; ++j)
+                sum += ds * ds * tangential_weight_density(std::hypot(i * ds + 0.1, j * ds - 0.05), 1.0);
+        EXPECT_NEAR(sum, 1.0, 0.01) << "ds = " << ds;
+    }
+}
+
+TEST(TimeStep, ViscousLimitOfEq5) {
+    // Inviscid: 0.5 h / c; very viscous: 0.5 h / (2 xi mu / (h rho)).
+    EXPECT_DOUBLE_EQ(viscous_courant_step(0.01, 10, 4.963, 0, 1000, 0.5), 0.5 * 0.01 / 10);
+    EXPECT_NEAR(viscous_courant_step(0.01, 0, 4.963, 1.0, 1000, 0.5),
+                0.5 * 0.01 / (2 * 4.963 * 1.0 / (0.01 * 1000)), 1e-15);
+    EXPECT_NEAR(force_step(0.01, 100), 0.25 * 0.01, 1e-15);
+}
+
+namespace {
+
+struct Cloud {
+    std::vector<Vec3> x, v;
+    std::vector<double> rho, p, m, mu, rho0;
+};
+
+Cloud random_cloud(std::size_t n, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Cloud c;
+    for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j)
+            for (int k = 0; k < 8 && c.x.size() < n; ++k) {
+                c.x.push_back(Vec3{double(i), double(j), double(k)} * 0.01 + Vec3{u(rng), u(rng), u(rng)} * 0.002);
+                c.v.push_back(Vec3{u(rng), u(rng), u(rng)});
+                c.rho.push_back(1000 + 10 * u(rng));
+                c.p.push_back(1000 * u(rng));
+                c.m.push_back(1e-3 * (1 + 0.1 * u(rng)));
+                c.mu.push_back(0.01 * (1.5 + u(rng)));
+                c.rho0.push_back(1000);
+            }
+    return c;
+}
+
+}  // namespace
+
+TEST(Rates, ParticlePairsConserveMomentum) {
+    // Without walls and gravity the pair forces are antisymmetric: sum m_a a_a = 0.
+    Cloud c = random_cloud(512, 7);
+    const PeriodicBox box;
+    CellGrid grid;
+    RateSettings s;
+    s.h = 0.013;
+    s.spacing = 0.01;
+    s.sound_speed = 10;
+    s.gravity = {0, 0, 0};
+    s.box = box;
+    grid.build(c.x, 2 * s.h, box);
+    NeighbourLists pairs, wall_pairs;
+    pairs.build(c.x, grid, 2 * s.h, box);
+    CellGrid empty_grid;
+    empty_grid.build({}, 1.0, box);
+    wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * s.h, box);
+    std::vector<Vec3> a(c.x.size());
+    std::vector<double> drho(c.x.size());
+    Rates r{a, drho, {}, {}, {}};
+    const ParticleView view{c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0};
+    for (KernelKind k : {KernelKind::cubic_spline, KernelKind::wendland_c2}) {
+        s.kernel = k;
+        evaluate_rates(view, pairs, WallView{}, wall_pairs, s, r);
+        Vec3 total{}, scale{};
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            total += c.m[i] * a[i];
+            scale += Vec3{std::abs(c.m[i] * a[i].x), std::abs(c.m[i] * a[i].y), std::abs(c.m[i] * a[i].z)};
+        }
+        EXPECT_LT(norm(total), 1e-12 * norm(scale)) << kernel_name(k);
+        EXPECT_GT(norm(scale), 0);
+    }
+}
+
+TEST(Rates, UniformMotionHasNoViscousForceOrCompression) {
+    // A lattice moving as a rigid translation at uniform pressure: no density change, and the
+    // interior feels no force (the pressure sum over a full symmetric shell cancels).
+    Cloud c = random_cloud(512, 8);
+    for (std::size_t i = 0; i < c.x.size(); ++i) {
+        c.x[i] = Vec3{double(i / 64), double((i / 8) % 8), double(i % 8)} * 0.01;
+        c.v[i] = {0.3, -0.2, 0.1};
+        c.p[i] = 500;
+        c.rho[i] = 1000;
+        c.m[i] = 1e-3;
+    }
+    const PeriodicBox box;
+    CellGrid grid, empty_grid;
+    RateSettings s;
+    s.h = 0.013;
+    s.spacing = 0.01;
+    s.gravity = {0, 0, -9.81};
+    grid.build(c.x, 2 * s.h, box);
+    empty_grid.build({}, 1.0, box);
+    NeighbourLists pairs, wall_pairs;
+    pairs.build(c.x, grid, 2 * s.h, box);
+    wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * s.h, box);
+    std::vector<Vec3> a(c.x.size());
+    std::vector<double> drho(c.x.size());
+    Rates r{a, drho, {}, {}, {}};
+    evaluate_rates({c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0}, pairs, WallView{}, wall_pairs, s, r);
+    const std::size_t centre = 3 * 64 + 3 * 8 + 3;
+    EXPECT_NEAR(drho[centre], 0, 1e-9);
+    EXPECT_NEAR(a[centre].x, 0, 1e-9);
+    EXPECT_NEAR(a[centre].z, -9.81, 1e-9);
+}

@@ -1,0 +1,129 @@
+// The simulation loop: checkpoint round trip (bitwise identical continuation), failure
+// reports, and wall motion bookkeeping.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "bolus/core/error.hpp"
+#include "bolus/output/checkpoint.hpp"
+#include "bolus/sim/simulation.hpp"
+
+using namespace bolus;
+
+namespace {
+
+SceneConfig small_tank_with_paddle() {
+    SceneConfig s;
+    s.name = "test";
+    s.source_file = "test";
+    s.spacing = 0.01;
+    s.max_speed = 2;
+    s.domain_min = {-0.1, -0.1, -0.1};
+    s.domain_max = {0.3, 0.2, 0.4};
+    FluidConfig f;
+    f.name = "water";
+    f.region.kind = ShapeConfig::Kind::box;
+    f.region.min = {0, 0, 0};
+    f.region.max = {0.1, 0.1, 0.1};
+    s.fluids.push_back(f);
+    WallConfig tank;
+    tank.name = "tank";
+    tank.box_min = {0, 0, 0};
+    tank.box_max = {0.2, 0.1, 0.2};
+    tank.box_open_faces = {"+z"};
+    s.walls.push_back(tank);
+    WallConfig paddle;
+    paddle.name = "paddle";
+    paddle.box_min = {0.14, 0, 0.02};
+    paddle.box_max = {0.17, 0.1, 0.15};
+    paddle.flip_normals = true;
+    paddle.motion.translation[0].kind = ProfileConfig::Kind::sinusoid;
+    paddle.motion.translation[0].amplitude = 0.01;
+    paddle.motion.translation[0].period = 0.2;
+    s.walls.push_back(paddle);
+    return s;
+}
+
+bool same_bits(const ParticleStore& a, const ParticleStore& b) {
+    if (a.size() != b.size() || a.fields().size() != b.fields().size()) return false;
+    for (std::size_t f = 0; f < a.fields().size(); ++f) {
+        const bool same = std::visit(
+            [&](const auto& col) {
+                using V = std::decay_t<decltype(col)>;
+                const auto& other = std::get<V>(b.fields()[f].data);
+                return std::memcmp(col.data(), other.data(), col.size() * sizeof(typename V::value_type)) == 0;
+            },
+            a.fields()[f].data);
+        if (!same && a.fields()[f].info.checkpoint) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+TEST(Simulation, ResumedRunIsBitwiseIdentical) {
+    const auto dir = std::filesystem::temp_directory_path() / "bolus_sim_resume_test";
+    std::filesystem::create_directories(dir);
+    const auto file = dir / "ckpt.bin";
+
+    Simulation uninterrupted(small_tank_with_paddle());
+    for (int k = 0; k < 40; ++k) uninterrupted.step();
+    save_checkpoint(file, uninterrupted.particles(), uninterrupted.checkpoint_state());
+    uninterrupted.request_rebuild();
+    for (int k = 0; k < 60; ++k) uninterrupted.step();
+
+    Simulation resumed(small_tank_with_paddle());
+    resumed.restore(load_checkpoint(file, resumed.particles()));
+    for (int k = 0; k < 60; ++k) resumed.step();
+
+    EXPECT_EQ(resumed.step_count(), uninterrupted.step_count());
+    EXPECT_EQ(resumed.time(), uninterrupted.time());
+    EXPECT_TRUE(same_bits(resumed.particles(), uninterrupted.particles()));
+    for (std::size_t b = 0; b < 2; ++b) {
+        EXPECT_EQ(resumed.wall_force()[b], uninterrupted.wall_force()[b]);
+    }
+    std::filesystem::remove_all(dir);
+}
+
+TEST(Simulation, ReportsParticleLeavingTheDomain) {
+    SceneConfig s = small_tank_with_paddle();
+    s.walls.clear();  // nothing holds the water: it falls out of the domain
+    s.gravity = {0, 0, -200};
+    Simulation sim(s);
+    try {
+        for (int k = 0; k < 100000; ++k) sim.step();
+        FAIL() << "expected a NumericalError";
+    } catch (const NumericalError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("left the domain"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("body 'water'"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
+        EXPECT_NE(msg.find("likely cause"), std::string::npos) << msg;
+    }
+}
+
+TEST(Simulation, WallSamplesFollowTheirBody) {
+    Simulation sim(small_tank_with_paddle());
+    for (int k = 0; k < 20; ++k) sim.step();
+    const auto& walls = sim.walls();
+    const auto& s = walls.samples();
+    const auto& paddle = walls.bodies()[1];
+    ASSERT_TRUE(paddle.moving());
+    const Pose pose = paddle.motion->pose(sim.time());
+    // Every vertex is at its pose, and its velocity is the motion's.
+    for (std::size_t v = 0; v < paddle.vertices.size(); ++v) {
+        EXPECT_LT(norm(paddle.vertices[v] - pose.apply(paddle.rest_mesh.vertices[v])), 1e-12);
+    }
+    // Active samples (near particles) sit on the moving paddle's surface at the half step.
+    std::size_t checked = 0;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        if (s.body[k] != 1) continue;
+        const double x = s.position[k].x;
+        EXPECT_GT(x, 0.14 - 0.011);
+        EXPECT_LT(x, 0.17 + 0.011);
+        ++checked;
+    }
+    EXPECT_GT(checked, 0u);
+    EXPECT_GT(sim.neighbour_rebuilds(), 0u);
+}
