@@ -11,11 +11,13 @@
 using namespace bolus;
 
 TEST(MeshReport, ClosedBoxHasVolumeAreaAndEdgeLengths) {
+    // Faces are split into near-square cells: 1 x 2 x 3 cells of 0.01 m along x, y, z.
     const TriangleMesh box = make_box_mesh({0, 0, 0}, {0.01, 0.02, 0.03});
     const MeshReport r = analyse_mesh(box);
-    EXPECT_EQ(r.triangle_count, 12u);
-    EXPECT_EQ(r.vertex_count, 8u);
-    EXPECT_EQ(r.edge_count, 18u);
+    EXPECT_EQ(r.triangle_count, 2u * 2 * (1 * 2 + 2 * 3 + 3 * 1));
+    EXPECT_EQ(r.vertex_count, 2u * 3 * 4 - 0u * 1 * 2);  // grid points minus the interior ones
+    // Euler: V - E + F = 2 for a closed box.
+    EXPECT_EQ(r.vertex_count + r.triangle_count - 2, r.edge_count);
     EXPECT_TRUE(r.closed);
     EXPECT_EQ(r.open_edge_count, 0u);
     EXPECT_EQ(r.non_manifold_edge_count, 0u);
@@ -25,7 +27,7 @@ TEST(MeshReport, ClosedBoxHasVolumeAreaAndEdgeLengths) {
     EXPECT_NEAR(*r.enclosed_volume, 6e-6, 1e-18);
     EXPECT_NEAR(r.area, 2 * (2e-4 + 3e-4 + 6e-4), 1e-15);
     EXPECT_DOUBLE_EQ(r.min_edge_length, 0.01);
-    EXPECT_NEAR(r.max_edge_length, std::sqrt(0.02 * 0.02 + 0.03 * 0.03), 1e-15);
+    EXPECT_NEAR(r.max_edge_length, std::sqrt(0.01 * 0.01 + 0.01 * 0.01), 1e-15);
     EXPECT_EQ(r.units_guess, "m");
 }
 

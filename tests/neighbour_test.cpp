@@ -49,6 +49,24 @@ TEST(Neighbours, MatchBruteForcePeriodic) {
     expect_matches_brute_force(points, 0.09, PeriodicBox{{0, 0, 0}, {1, 0.6, 0.4}, {true, false, true}});
 }
 
+TEST(Neighbours, HalfListsHoldEachPairOnce) {
+    const auto points = random_points(800, {0, 0, 0}, {0.5, 0.5, 0.5}, 9);
+    const PeriodicBox box{{0, 0, 0}, {0.5, 0.5, 0.5}, {true, true, false}};
+    CellGrid grid;
+    grid.build(points, 0.08, box);
+    NeighbourLists full, half;
+    full.build(points, grid, 0.08, box);
+    half.build(points, grid, 0.08, box, true);
+    EXPECT_EQ(2 * half.pair_count(), full.pair_count());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        std::set<std::uint32_t> expected;
+        for (std::uint32_t j : full.of(i))
+            if (j > i) expected.insert(j);
+        const auto got = half.of(i);
+        ASSERT_EQ(std::set<std::uint32_t>(got.begin(), got.end()), expected);
+    }
+}
+
 TEST(Neighbours, PeriodicAxisWithFewCells) {
     // Only two cells across the periodic axis: each cell must still be visited once.
     const auto points = random_points(400, {0, 0, 0}, {0.25, 1, 1}, 3);

@@ -97,17 +97,18 @@ TEST(Rates, ParticlePairsConserveMomentum) {
     s.box = box;
     grid.build(c.x, 2 * s.h, box);
     NeighbourLists pairs, wall_pairs;
-    pairs.build(c.x, grid, 2 * s.h, box);
+    pairs.build(c.x, grid, 2 * s.h, box, true);
     CellGrid empty_grid;
     empty_grid.build({}, 1.0, box);
     wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * s.h, box);
     std::vector<Vec3> a(c.x.size());
     std::vector<double> drho(c.x.size());
     Rates r{a, drho, {}, {}, {}};
+    RateWorkspace work;
     const ParticleView view{c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0};
     for (KernelKind k : {KernelKind::cubic_spline, KernelKind::wendland_c2}) {
         s.kernel = k;
-        evaluate_rates(view, pairs, WallView{}, wall_pairs, s, r);
+        evaluate_rates(view, pairs, WallView{}, wall_pairs, s, r, work);
         Vec3 total{}, scale{};
         for (std::size_t i = 0; i < a.size(); ++i) {
             total += c.m[i] * a[i];
@@ -138,12 +139,13 @@ TEST(Rates, UniformMotionHasNoViscousForceOrCompression) {
     grid.build(c.x, 2 * s.h, box);
     empty_grid.build({}, 1.0, box);
     NeighbourLists pairs, wall_pairs;
-    pairs.build(c.x, grid, 2 * s.h, box);
+    pairs.build(c.x, grid, 2 * s.h, box, true);
     wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * s.h, box);
     std::vector<Vec3> a(c.x.size());
     std::vector<double> drho(c.x.size());
     Rates r{a, drho, {}, {}, {}};
-    evaluate_rates({c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0}, pairs, WallView{}, wall_pairs, s, r);
+    RateWorkspace work;
+    evaluate_rates({c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0}, pairs, WallView{}, wall_pairs, s, r, work);
     const std::size_t centre = 3 * 64 + 3 * 8 + 3;
     EXPECT_NEAR(drho[centre], 0, 1e-9);
     EXPECT_NEAR(a[centre].x, 0, 1e-9);

@@ -32,12 +32,12 @@ SceneConfig small_tank_with_paddle() {
     tank.box_min = {0, 0, 0};
     tank.box_max = {0.2, 0.1, 0.2};
     tank.box_open_faces = {"+z"};
+    tank.flip_normals = true;
     s.walls.push_back(tank);
     WallConfig paddle;
     paddle.name = "paddle";
     paddle.box_min = {0.14, 0, 0.02};
     paddle.box_max = {0.17, 0.1, 0.15};
-    paddle.flip_normals = true;
     paddle.motion.translation[0].kind = ProfileConfig::Kind::sinusoid;
     paddle.motion.translation[0].amplitude = 0.01;
     paddle.motion.translation[0].period = 0.2;

@@ -35,6 +35,7 @@ SceneConfig dam_break_scene(long long n) {
     tank.name = "tank";
     tank.box_min = {0, 0, 0};
     tank.box_max = {1.6, 0.5, 0.7};
+    tank.flip_normals = true;  // the water is inside
     s.walls.push_back(tank);
     // An obstacle in the flow's path (the classic SPHERIC test 2 block).
     WallConfig block;
@@ -42,7 +43,6 @@ SceneConfig dam_break_scene(long long n) {
     block.box_min = {1.0, 0.2, 0};
     block.box_max = {1.12, 0.3, 0.16};
     block.box_open_faces = {"-z"};
-    block.flip_normals = true;
     s.walls.push_back(block);
     return s;
 }

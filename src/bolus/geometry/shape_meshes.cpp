@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -89,12 +90,26 @@ TriangleMesh make_box_mesh(Vec3 min, Vec3 max, std::span<const std::string> open
 
     TriangleMesh mesh;
     mesh.name = "box";
-    // Corner (ix, iy, iz) in {0,1}^3 has index ix + 2 iy + 4 iz.
-    for (int iz = 0; iz < 2; ++iz)
-        for (int iy = 0; iy < 2; ++iy)
-            for (int ix = 0; ix < 2; ++ix)
-                mesh.vertices.push_back(
-                    {ix ? max.x : min.x, iy ? max.y : min.y, iz ? max.z : min.z});
+    // Each face is a grid of near-square cells (two right triangles each), the same divisions
+    // along an axis on every face so that shared edges match and the mesh stays closed. Near-
+    // square triangles keep surface sampling close to one sample per spacing^2; the two long
+    // slivers of a plain 2-triangle face would take several times more.
+    const Vec3 size = max - min;
+    const double shortest = std::min({size.x, size.y, size.z});
+    std::array<int, 3> n{};
+    for (int a = 0; a < 3; ++a)
+        n[a] = std::clamp(static_cast<int>(std::lround(size[a] / shortest)), 1, 256);
+    std::map<std::array<int, 3>, std::uint32_t> vertex_of;
+    auto vertex = [&](std::array<int, 3> g) {
+        auto [it, fresh] = vertex_of.try_emplace(g, static_cast<std::uint32_t>(mesh.vertices.size()));
+        if (fresh) {
+            Vec3 p;
+            for (int a = 0; a < 3; ++a)
+                p[a] = g[a] == n[a] ? max[a] : min[a] + size[a] * g[a] / n[a];
+            mesh.vertices.push_back(p);
+        }
+        return it->second;
+    };
 
     for (int axis = 0; axis < 3; ++axis) {
         for (int side = 0; side < 2; ++side) {
@@ -104,13 +119,20 @@ TriangleMesh make_box_mesh(Vec3 min, Vec3 max, std::span<const std::string> open
             // (i, j, axis) is a cyclic permutation of (x, y, z), so the quad (0,0) (1,0) (1,1)
             // (0,1) in (i, j) faces +axis; the min side walks it backwards.
             const int i = (axis + 1) % 3, j = (axis + 2) % 3;
-            auto corner = [&](int ci, int cj) {
-                return index((side << axis) | (ci << i) | (cj << j));
-            };
-            if (side == 1)
-                add_quad(mesh, corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1));
-            else
-                add_quad(mesh, corner(0, 0), corner(0, 1), corner(1, 1), corner(1, 0));
+            for (int ci = 0; ci < n[i]; ++ci)
+                for (int cj = 0; cj < n[j]; ++cj) {
+                    auto corner = [&](int di, int dj) {
+                        std::array<int, 3> g{};
+                        g[axis] = side ? n[axis] : 0;
+                        g[i] = ci + di;
+                        g[j] = cj + dj;
+                        return vertex(g);
+                    };
+                    if (side == 1)
+                        add_quad(mesh, corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1));
+                    else
+                        add_quad(mesh, corner(0, 0), corner(0, 1), corner(1, 1), corner(1, 0));
+                }
         }
     }
     if (normals_inward) flip_orientation(mesh);

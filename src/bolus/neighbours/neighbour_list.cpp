@@ -78,13 +78,13 @@ void NeighbourLists::build_with(std::size_t n, Gather&& gather) {
 }
 
 void NeighbourLists::build(std::span<const Vec3> points, const CellGrid& grid, double radius,
-                           const PeriodicBox& box) {
+                           const PeriodicBox& box, bool half) {
     const double r2 = radius * radius;
     const bool periodic = box.any();
     build_with(points.size(), [&](std::size_t i, auto&& emit) {
         const Vec3 xi = points[i];
         grid.for_each_near(xi, [&](std::uint32_t j) {
-            if (j == i) return;
+            if (j == i || (half && j < i)) return;
             const Vec3 r = periodic ? box.separation(xi, points[j]) : xi - points[j];
             if (norm2(r) < r2) emit(j);
         });

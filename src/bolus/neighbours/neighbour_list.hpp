@@ -4,7 +4,8 @@
 // build() sorts the particles by cell (the caller applies the returned permutation to every
 // field through the ParticleStore registry, so the particles stay cache-friendly), then
 // gathers, for every particle, all others within the list radius = support + skin. Lists are
-// full (each pair appears in both particles' lists), so the physics gathers without races.
+// full (each pair in both particles' lists) or half (each pair once, in the list of the
+// lower index), for pair sums that use Newton's third law.
 // The lists stay valid while no particle has moved more than skin / 2 since the build
 // (Verlet 1967; Allen & Tildesley, ch. 5.3).
 #pragma once
@@ -77,9 +78,9 @@ private:
 class NeighbourLists {
 public:
     // Lists every j != i of `points` within `radius` of i (minimum image), using a grid built
-    // over the same points.
+    // over the same points. With `half`, only j > i: each pair once, for symmetric pair sums.
     void build(std::span<const Vec3> points, const CellGrid& grid, double radius,
-               const PeriodicBox& box);
+               const PeriodicBox& box, bool half = false);
 
     // Lists, for each of `points`, the `others` (a second set, e.g. wall samples) within
     // `radius`, using a grid built over `others`; `other_ids` maps grid indices to the ids

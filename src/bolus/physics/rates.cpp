@@ -2,6 +2,10 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <cstring>
+
+#include "bolus/core/parallel.hpp"
 #include "bolus/physics/fluid_pair.hpp"
 
 namespace bolus {
@@ -14,7 +18,7 @@ struct Flags {
 template <SmoothingKernel K, bool Periodic, bool Diffusion, bool Xsph>
 void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs,
               const WallView& w, const NeighbourLists& wall_pairs, const RateSettings& s,
-              Rates& out) {
+              Rates& out, RateWorkspace& work) {
     const double support2 = kernel.support() * kernel.support();
     const double eta2 = 0.01 * s.h * s.h;
     const double xi = K::cleary_xi;
@@ -22,49 +26,73 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
     const double diffusion = s.density_diffusion * s.h * s.sound_speed;
     const std::size_t n = p.position.size();
     const int threads = omp_get_max_threads();
-    std::vector<Vec3> force(threads * w.body_count), torque(threads * w.body_count);
+
+    std::vector<RateWorkspace::PairState>& state = work.state;
+    state.resize(n);
+    parallel_for(n, [&](std::size_t i) {
+        const double rho = p.density[i];
+        state[i] = {p.position[i], p.velocity[i], p.pressure[i] / (rho * rho), rho, p.mass[i],
+                    p.viscosity[i]};
+    });
+    std::vector<RateWorkspace::Accumulator>& sums = work.sums;
+    sums.resize(threads);
 
 #pragma omp parallel
     {
         const int tid = omp_get_thread_num();
-        Vec3* my_force = force.data() + tid * w.body_count;
-        Vec3* my_torque = torque.data() + tid * w.body_count;
-#pragma omp for schedule(static)
+        RateWorkspace::Accumulator& acc = sums[tid];
+        acc.acceleration.assign(n, Vec3{});
+        acc.density_rate.assign(n, 0.0);
+        if constexpr (Xsph) acc.drift.assign(n, Vec3{});
+        acc.force.assign(w.body_count, Vec3{});
+        acc.torque.assign(w.body_count, Vec3{});
+        Vec3* const a = acc.acceleration.data();
+        double* const drho = acc.density_rate.data();
+
+#pragma omp for schedule(static) nowait
         for (long long ii = 0; ii < static_cast<long long>(n); ++ii) {
             const std::size_t i = static_cast<std::size_t>(ii);
-            const Vec3 xi_ = p.position[i], vi = p.velocity[i];
-            const double rho_i = p.density[i], mu_i = p.viscosity[i];
-            const double p_rho2_i = p.pressure[i] / (rho_i * rho_i);
-            double drho = 0;
-            Vec3 acc{}, drift{};
+            const RateWorkspace::PairState si = state[i];
+            Vec3 a_i{}, drift_i{};
+            double drho_i = 0;
 
             for (const std::uint32_t j : pairs.of(i)) {
-                const Vec3 r = Periodic ? s.box.separation(xi_, p.position[j]) : xi_ - p.position[j];
+                const RateWorkspace::PairState& sj = state[j];
+                const Vec3 r = Periodic ? s.box.separation(si.x, sj.x) : si.x - sj.x;
                 const double r2 = norm2(r);
                 if (r2 >= support2) continue;
-                const double dist = std::sqrt(r2);
-                const double F = kernel.gradient_factor(dist);  // grad_a W = r F
-                const Vec3 vij = vi - p.velocity[j];
+                const double F = kernel.gradient_factor(std::sqrt(r2));  // grad_a W = r F
+                const Vec3 vij = si.v - sj.v;
                 const double v_dot_r = dot(vij, r);
-                const double m_j = p.mass[j], rho_j = p.density[j];
-                drho += m_j * v_dot_r * F;  // eq. 1
+                // eq. 1, for both: v_ji . grad_b W_ba = v_ij . grad_a W_ab
+                const double continuity = v_dot_r * F;
+                drho_i += sj.m * continuity;
+                drho[j] += si.m * continuity;
                 if constexpr (Diffusion) {
                     // delta-SPH: 2 delta h c sum m_b/rho_b (rho_b - rho_a) r.grad W / (r^2+eta^2)
-                    drho += 2 * diffusion * m_j / rho_j * (rho_j - rho_i) * r2 * F / (r2 + eta2);
+                    const double d = 2 * diffusion * (sj.rho - si.rho) * r2 * F / (r2 + eta2);
+                    drho_i += sj.m / sj.rho * d;
+                    drho[j] -= si.m / si.rho * d;
                 }
-                const double bracket = momentum_bracket(
-                    p_rho2_i, p.pressure[j] / (rho_j * rho_j), rho_i, rho_j,
-                    cleary_pair_viscosity(mu_i, p.viscosity[j]), xi, v_dot_r, r2, eta2);
-                acc -= (m_j * bracket * F) * r;  // eq. 2
-                if constexpr (Xsph) drift -= (2 * m_j / (rho_i + rho_j) * kernel.value(dist)) * vij;
+                // eq. 2: the bracket is symmetric in a and b, grad_b W_ba = -grad_a W_ab.
+                const double mu_pair = si.mu == sj.mu ? 2 * si.mu : cleary_pair_viscosity(si.mu, sj.mu);
+                const double bracket = momentum_bracket(si.p_over_rho2, sj.p_over_rho2, si.rho,
+                                                        sj.rho, mu_pair, xi, v_dot_r, r2, eta2);
+                const Vec3 push = (bracket * F) * r;
+                a_i -= sj.m * push;
+                a[j] += si.m * push;
+                if constexpr (Xsph) {
+                    const double wgt = 2 * kernel.value(std::sqrt(r2)) / (si.rho + sj.rho);
+                    drift_i -= (sj.m * wgt) * vij;
+                    acc.drift[j] += (si.m * wgt) * vij;
+                }
             }
 
             // Walls: penalty for the pressure term, eq. 2's viscous term with the wall's velocity.
             const double rho0_i = p.rest_density[i];
-            const double wall_viscosity = cleary_pair_viscosity(mu_i, mu_i);
-            const double m_i = p.mass[i];
+            const double wall_viscosity = 2 * si.mu;  // 4 mu mu / (mu + mu)
             for (const std::uint32_t k : wall_pairs.of(i)) {
-                const Vec3 r = Periodic ? s.box.separation(xi_, w.position[k]) : xi_ - w.position[k];
+                const Vec3 r = Periodic ? s.box.separation(si.x, w.position[k]) : si.x - w.position[k];
                 const double r2 = norm2(r);
                 if (r2 >= support2) continue;
                 const Vec3 nk = w.normal[k];
@@ -73,32 +101,44 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                 Vec3 a_wall = (penalty_acceleration(d, s.penalty) * w.area[k] *
                                tangential_weight_density(t, dx)) * nk;
                 if (wall_viscosity > 0) {
-                    const double dist = std::sqrt(r2);
-                    const double F = kernel.gradient_factor(dist);
+                    const double F = kernel.gradient_factor(std::sqrt(r2));
                     const double m_k = rho0_i * w.area[k] * dx;
-                    const double v_dot_r = dot(vi - w.velocity[k], r);
+                    const double v_dot_r = dot(si.v - w.velocity[k], r);
                     a_wall += (m_k * xi * wall_viscosity * v_dot_r * F /
-                               (rho_i * rho0_i * (r2 + eta2))) * r;
+                               (si.rho * rho0_i * (r2 + eta2))) * r;
                 }
-                acc += a_wall;
-                const Vec3 reaction = -m_i * a_wall;
+                a_i += a_wall;
+                const Vec3 reaction = -si.m * a_wall;
                 const std::uint32_t b = w.body[k];
-                my_force[b] += reaction;
-                my_torque[b] += cross(w.position[k] - w.torque_points[b], reaction);
+                acc.force[b] += reaction;
+                acc.torque[b] += cross(w.position[k] - w.torque_points[b], reaction);
             }
-
-            out.acceleration[i] = acc + s.gravity;
-            out.density_rate[i] = drho;
-            if constexpr (Xsph) out.xsph_drift[i] = s.xsph * drift;
+            a[i] += a_i;
+            drho[i] += drho_i;
+            if constexpr (Xsph) acc.drift[i] += drift_i;
         }
     }
-    // Sum the thread partials in thread order: the same totals for the same thread count.
+
+    // Add the thread buffers in thread order.
+    parallel_for(n, [&](std::size_t i) {
+        Vec3 a = s.gravity;
+        double d = 0;
+        Vec3 drift{};
+        for (int t = 0; t < threads; ++t) {
+            a += sums[t].acceleration[i];
+            d += sums[t].density_rate[i];
+            if constexpr (Xsph) drift += sums[t].drift[i];
+        }
+        out.acceleration[i] = a;
+        out.density_rate[i] = d;
+        if constexpr (Xsph) out.xsph_drift[i] = s.xsph * drift;
+    });
     out.wall_force.assign(w.body_count, Vec3{});
     out.wall_torque.assign(w.body_count, Vec3{});
     for (int t = 0; t < threads; ++t)
         for (std::size_t b = 0; b < w.body_count; ++b) {
-            out.wall_force[b] += force[t * w.body_count + b];
-            out.wall_torque[b] += torque[t * w.body_count + b];
+            out.wall_force[b] += sums[t].force[b];
+            out.wall_torque[b] += sums[t].torque[b];
         }
 }
 
@@ -117,10 +157,10 @@ void dispatch(const K& kernel, Flags f, auto&&... args) {
 
 void evaluate_rates(const ParticleView& particles, const NeighbourLists& pairs,
                     const WallView& walls, const NeighbourLists& wall_pairs,
-                    const RateSettings& settings, Rates& rates) {
+                    const RateSettings& settings, Rates& rates, RateWorkspace& work) {
     const Flags flags{settings.box.any(), settings.density_diffusion > 0, settings.xsph > 0};
     visit_kernel(settings.kernel, settings.h, [&](const auto kernel) {
-        dispatch(kernel, flags, particles, pairs, walls, wall_pairs, settings, rates);
+        dispatch(kernel, flags, particles, pairs, walls, wall_pairs, settings, rates, work);
     });
 }
 

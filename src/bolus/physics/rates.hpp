@@ -53,8 +53,30 @@ struct Rates {
     std::vector<Vec3> wall_force, wall_torque;
 };
 
+// Buffers evaluate_rates reuses from step to step.
+struct RateWorkspace {
+    // What a pair needs of each particle, packed so that one neighbour is one or two cache
+    // lines instead of six arrays.
+    struct PairState {
+        Vec3 x, v;
+        double p_over_rho2, rho, m, mu;
+    };
+    // One thread's sums of the symmetric pair terms.
+    struct Accumulator {
+        std::vector<Vec3> acceleration, drift;
+        std::vector<double> density_rate;
+        std::vector<Vec3> force, torque;  // per wall body
+    };
+    std::vector<PairState> state;
+    std::vector<Accumulator> sums;
+};
+
+// `pairs` are half lists (NeighbourLists::build with half = true): each pair once, its
+// contribution added to both particles (Newton's third law), so each pair costs one kernel
+// evaluation. Each thread sums into its own buffer and the buffers are added in thread order:
+// the result is the same for the same thread count.
 void evaluate_rates(const ParticleView& particles, const NeighbourLists& pairs,
                     const WallView& walls, const NeighbourLists& wall_pairs,
-                    const RateSettings& settings, Rates& rates);
+                    const RateSettings& settings, Rates& rates, RateWorkspace& work);
 
 }  // namespace bolus

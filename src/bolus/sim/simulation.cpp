@@ -5,10 +5,16 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_set>
 
 #include "bolus/core/error.hpp"
 #include "bolus/core/parallel.hpp"
+#include "bolus/geometry/closest_point.hpp"
 #include "bolus/geometry/fill.hpp"
+#include "bolus/geometry/inside_test.hpp"
+#include "bolus/geometry/lattice.hpp"
+#include "bolus/geometry/mesh_edges.hpp"
+#include "bolus/geometry/mesh_report.hpp"
 #include "bolus/geometry/mesh_io.hpp"
 #include "bolus/geometry/shapes.hpp"
 #include "bolus/integrate/predictor_corrector.hpp"
@@ -73,8 +79,8 @@ Simulation::Simulation(SceneConfig scene) : scene_(std::move(scene)) {
     f_.id = store_.add<std::int32_t>({"id", "1", "particle number at the start, for tracking"});
     f_.body = store_.add<std::int32_t>({"body", "1", "index of the particle's body"});
 
-    fill_bodies();
     build_walls();
+    fill_bodies();
 
     settings_.kernel = s.kernel;
     settings_.h = h_;
@@ -96,13 +102,56 @@ Simulation::Simulation(SceneConfig scene) : scene_(std::move(scene)) {
     dt_ = next_time_step();
 }
 
+std::vector<Vec3> Simulation::clear_of_walls(std::vector<Vec3> points) const {
+    // A filled lattice point is dropped when it lies inside a closed wall body (a paddle in the
+    // tank) or closer than 0.45 dx to any wall surface: there the penalty would start it with
+    // an energy of order D, an explosion. Points dx / 2 from a wall (a fill that exactly fits a
+    // tank) stay.
+    const double dx = scene_.spacing, clearance = 0.45 * dx;
+    std::vector<char> drop(points.size(), 0);
+    auto lattice_key = [dx](const Vec3& p) {
+        const auto index = [dx](double x) { return std::llround(x / dx - 0.5) & 0x1fffff; };
+        return (index(p.x) << 42) | (index(p.y) << 21) | index(p.z);
+    };
+    for (const WallBody& body : walls_.bodies()) {
+        // Closed and facing outwards (after flip_normals): a solid, whose inside is no fluid's.
+        // A closed body facing inwards is a container: its inside is where the fluid goes.
+        if (!open_edges(body.rest_mesh).empty()) continue;
+        if (signed_volume(body.rest_mesh) * (body.flip_normals ? -1 : 1) <= 0) continue;
+        std::unordered_set<long long> solid;
+        for (const Vec3& q : lattice_points_inside(body.rest_mesh, lattice_block(bounding_box(body.rest_mesh), dx)))
+            solid.insert(lattice_key(q));
+        for (std::size_t i = 0; i < points.size(); ++i)
+            if (solid.count(lattice_key(points[i]))) drop[i] = 1;
+    }
+    const WallSamples& ws = walls_.samples();
+    const double reach = clearance + 0.87 * wall_sample_spacing();
+    CellGrid grid;
+    grid.build(ws.position, reach, PeriodicBox{});
+    parallel_for(points.size(), [&](std::size_t i) {
+        grid.for_each_near(points[i], [&](std::uint32_t k) {
+            if (drop[i] || norm2(points[i] - ws.position[k]) >= reach * reach) return;
+            const WallBody& body = walls_.bodies()[ws.body[k]];
+            const auto& t = body.rest_mesh.triangles[ws.triangle[k]];
+            const Vec3 c = closest_point_on_triangle(points[i], body.vertices[t[0]],
+                                                     body.vertices[t[1]], body.vertices[t[2]]);
+            if (norm2(points[i] - c) < clearance * clearance) drop[i] = 1;
+        });
+    });
+    std::vector<Vec3> kept;
+    kept.reserve(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i)
+        if (!drop[i]) kept.push_back(points[i]);
+    return kept;
+}
+
 void Simulation::fill_bodies() {
     const SceneConfig& s = scene_;
     const double dx = s.spacing, volume = dx * dx * dx;
     const Vec3 g = s.gravity;
     const double g_norm = norm(g);
     for (const FluidConfig& fluid : s.fluids) {
-        const std::vector<Vec3> points = fill_region(fluid.region, dx);
+        const std::vector<Vec3> points = clear_of_walls(fill_region(fluid.region, dx));
         if (points.empty())
             throw InputError(fmt::format(
                 "{}: fluid '{}': its region holds no lattice point at spacing {} m (is the region "
@@ -155,7 +204,8 @@ void Simulation::build_walls() {
         WallBody body;
         body.name = w.name;
         if (w.source == WallConfig::Source::box) {
-            body.rest_mesh = make_box_mesh(w.box_min, w.box_max, w.box_open_faces, true);
+            // Outward normals, like any closed solid; a tank sets flip_normals.
+            body.rest_mesh = make_box_mesh(w.box_min, w.box_max, w.box_open_faces, false);
         } else {
             body.rest_mesh = load_mesh(w.mesh_file, w.mesh_scale);
             transform(body.rest_mesh, 1.0, w.mesh_translate);
@@ -164,7 +214,7 @@ void Simulation::build_walls() {
         body.flip_normals = w.flip_normals;
         body.torque_point = w.torque_point;
         if (w.motion.moving()) body.motion.emplace(w.motion);
-        walls_.add(std::move(body), 0.5 * scene_.spacing);
+        walls_.add(std::move(body), wall_sample_spacing());
     }
     wall_view_.body_count = walls_.bodies().size();
     for (const auto& b : walls_.bodies()) wall_view_.torque_points.push_back(b.torque_point);
@@ -195,7 +245,7 @@ void Simulation::rebuild_lists() {
     const auto order = grid_.sorted();
     store_.permute(order);
     grid_.build(store_[f_.position], radius, box_);
-    pairs_.build(store_[f_.position], grid_, radius, box_);
+    pairs_.build(store_[f_.position], grid_, radius, box_, /*half=*/true);
     const auto xs = store_[f_.position];
     position_at_build_.assign(xs.begin(), xs.end());
 
@@ -251,7 +301,7 @@ void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
     rates_.density_rate = store_[f_.density_rate];
     if (scene_.xsph > 0) xsph_drift_.assign(n, Vec3{});
     rates_.xsph_drift = xsph_drift_;
-    evaluate_rates(view, pairs_, wall_view_, wall_pairs_, settings_, rates_);
+    evaluate_rates(view, pairs_, wall_view_, wall_pairs_, settings_, rates_, workspace_);
 }
 
 void Simulation::step() {

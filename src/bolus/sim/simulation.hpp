@@ -74,6 +74,10 @@ public:
 
 private:
     void fill_bodies();
+    std::vector<Vec3> clear_of_walls(std::vector<Vec3> points) const;
+    // Wall samples lie at most 0.87 of this apart (geometry/surface_sampling.hpp): close
+    // enough for the penalty's tangential weight of smoothing length dx to sum to 1.
+    double wall_sample_spacing() const { return scene_.spacing; }
     void build_walls();
     bool lists_need_rebuild() const;
     void rebuild_lists();
@@ -106,6 +110,7 @@ private:
     std::vector<double> half_density_;
     WallView wall_view_;
     Rates rates_;
+    RateWorkspace workspace_;
 
     double time_ = 0, dt_ = 0;
     long long step_ = 0;

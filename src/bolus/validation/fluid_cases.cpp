@@ -36,6 +36,13 @@ WallConfig box_wall(std::string name, Vec3 min, Vec3 max, std::vector<std::strin
     return w;
 }
 
+// A tank: a box whose inside holds the fluid, so its normals are flipped inwards.
+WallConfig tank_wall(std::string name, Vec3 min, Vec3 max, std::vector<std::string> open) {
+    WallConfig w = box_wall(std::move(name), min, max, std::move(open));
+    w.flip_normals = true;
+    return w;
+}
+
 void run_until(Simulation& sim, double t_end) {
     while (sim.time() < t_end) sim.step();
 }
@@ -84,7 +91,7 @@ CaseResult validate_hydrostatic(CaseSize size) {
     water.viscosity = 0.05;  // damps the start-up acoustic waves; statics do not depend on it
     water.region = box_region({0, 0, 0}, {0.1, 0.1, H});
     s.fluids.push_back(water);
-    s.walls.push_back(box_wall("tank", {0, 0, 0}, {0.1, 0.1, 0.3}, {"+z"}));
+    s.walls.push_back(tank_wall("tank", {0, 0, 0}, {0.1, 0.1, 0.3}, {"+z"}));
     Simulation sim(s);
     run_until(sim, 1.0);
 
@@ -128,7 +135,7 @@ CaseResult validate_dam_break(CaseSize size, const std::filesystem::path& shared
     water.name = "water";
     water.region = box_region({0, 0, 0}, {a, depth, 2 * a});
     s.fluids.push_back(water);
-    s.walls.push_back(box_wall("tank", {0, 0, 0}, {5 * a, depth, 3 * a}, {"-y", "+y", "+z"}));
+    s.walls.push_back(tank_wall("tank", {0, 0, 0}, {5 * a, depth, 3 * a}, {"-y", "+y", "+z"}));
     Simulation sim(s);
 
     const Table ko = read_front_csv(shared_dir / "koshizuka_oka_1996_front.csv");
@@ -197,8 +204,9 @@ ChannelResult run_channel(double L, int layers, double mu, Vec3 body_force, doub
     f.hydrostatic_start = false;
     f.region = box_region({0, 0, 0}, {width, width, L});
     s.fluids.push_back(f);
-    s.walls.push_back(box_wall("bottom", {0, 0, 0}, {width, width, L}, {"-x", "+x", "-y", "+y", "+z"}));
-    WallConfig top = box_wall("top", {0, 0, 0}, {width, width, L}, {"-x", "+x", "-y", "+y", "-z"});
+    // Each plate is the fluid-facing face of a slab, its outward normal towards the fluid.
+    s.walls.push_back(box_wall("bottom", {0, 0, -dx}, {width, width, 0}, {"-x", "+x", "-y", "+y", "-z"}));
+    WallConfig top = box_wall("top", {0, 0, L}, {width, width, L + dx}, {"-x", "+x", "-y", "+y", "+z"});
     if (wall_speed != 0) {
         top.motion.translation[0].kind = ProfileConfig::Kind::ramp;
         top.motion.translation[0].rate = wall_speed;
@@ -264,10 +272,9 @@ CaseResult validate_paddle_leak(CaseSize size) {
     water.name = "water";
     water.region = box_region({0, 0, 0}, {Lx, Ly, 0.12});
     s.fluids.push_back(water);
-    s.walls.push_back(box_wall("tank", {0, 0, 0}, {Lx, Ly, Lz}, {"+z"}));
+    s.walls.push_back(tank_wall("tank", {0, 0, 0}, {Lx, Ly, Lz}, {"+z"}));
     // A closed paddle, 3 dx thick, swinging +-40 degrees about a horizontal axis twice a second.
     WallConfig paddle = box_wall("paddle", {0.15 - 1.5 * dx, 0, 0.03}, {0.15 + 1.5 * dx, Ly, 0.22}, {});
-    paddle.flip_normals = true;  // a solid: the fluid is outside, normals point out
     paddle.motion.pivot = {0.15, 0.5 * Ly, 0.22};
     paddle.motion.axis = {0, 1, 0};
     paddle.motion.angle.kind = ProfileConfig::Kind::sinusoid;
@@ -316,7 +323,7 @@ CaseResult validate_mass_conservation(CaseSize size) {
     FluidConfig water;
     water.region = box_region({0, 0, 0}, {0.1, 0.1, 0.2});
     s.fluids.push_back(water);
-    s.walls.push_back(box_wall("tank", {0, 0, 0}, {0.5, 0.1, 0.4}, {"+z"}));
+    s.walls.push_back(tank_wall("tank", {0, 0, 0}, {0.5, 0.1, 0.4}, {"+z"}));
     Simulation sim(s);
     const double m0 = sim.total_mass();
     const std::size_t n0 = sim.particles().size();
