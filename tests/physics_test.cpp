@@ -28,14 +28,17 @@ TEST(WallPenalty, ShapeAndRange) {
     EXPECT_EQ(penalty_acceleration(0.02, p), 0.0);
     // Repulsive and growing as the particle closes in; capped (finite) behind the wall.
     double last = 0;
-    for (double d = 0.0099; d > 0.0051; d -= 0.0002) {
+    for (double d = 0.0099; d > 0.0076; d -= 0.0002) {
         const double a = penalty_acceleration(d, p);
         EXPECT_GT(a, last);
         last = a;
     }
     const double at_half = penalty_acceleration(0.005, p);
-    EXPECT_NEAR(at_half, 2.0 / 0.005 * (std::pow(2.0, 12) - std::pow(2.0, 4)), 1e-6 * at_half);
-    EXPECT_EQ(penalty_acceleration(-0.003, p), at_half);
+    const double ratio = 1 / 0.75;
+    EXPECT_NEAR(at_half, 2.0 / 0.0075 * (std::pow(ratio, 12) - std::pow(ratio, 4)), 1e-6 * at_half);
+    EXPECT_EQ(penalty_acceleration(0.007, p), at_half);
+    EXPECT_EQ(penalty_acceleration(-0.002, p), at_half);
+    EXPECT_EQ(penalty_acceleration(-0.006, p), 0.0);  // beyond r0 / 2 behind: another side
 }
 
 TEST(WallPenalty, TangentialWeightSumsToOneOverAPlane) {

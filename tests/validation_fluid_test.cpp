@@ -14,7 +14,9 @@ void expect_passes(const CaseResult& r) {
 }
 }  // namespace
 
-TEST(ValidationFluid, Hydrostatic) { expect_passes(validate_hydrostatic(CaseSize::quick)); }
+TEST(ValidationFluid, Hydrostatic) {
+    for (const auto& r : validate_hydrostatic(CaseSize::quick)) expect_passes(r);
+}
 
 TEST(ValidationFluid, DamBreak) {
     const auto dir = shared_validation_dir();

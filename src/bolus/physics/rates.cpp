@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "bolus/core/parallel.hpp"
+#include "bolus/geometry/closest_point.hpp"
 #include "bolus/physics/fluid_pair.hpp"
 
 namespace bolus {
@@ -97,9 +98,22 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                 if (r2 >= support2) continue;
                 const Vec3 nk = w.normal[k];
                 const double d = dot(r, nk);
-                const double t = std::sqrt(std::max(r2 - d * d, 0.0));
-                Vec3 a_wall = (penalty_acceleration(d, s.penalty) * w.area[k] *
-                               tangential_weight_density(t, dx)) * nk;
+                Vec3 a_wall{};
+                if (d < s.penalty.range && d > -0.5 * s.penalty.range) {
+                    // The distance to the sample's own triangle, not to its plane: beside a
+                    // convex edge (fluid going round a tooth or a paddle) the plane passes
+                    // through the particle but the face is a distance away.
+                    const std::uint32_t b = w.body[k];
+                    const auto& tri = w.triangles[b][w.triangle[k]];
+                    const auto& v = w.vertices[b];
+                    const Vec3 c = closest_point_on_triangle(si.x, v[tri[0]], v[tri[1]], v[tri[2]]);
+                    const double gap2 = norm2(si.x - c);
+                    const bool over_face = gap2 - d * d <= 1e-6 * s.penalty.range * s.penalty.range;
+                    const double distance = over_face ? d : std::sqrt(gap2);
+                    const double t = std::sqrt(std::max(r2 - d * d, 0.0));
+                    a_wall = (penalty_acceleration(distance, s.penalty) * w.area[k] *
+                              tangential_weight_density(t, dx)) * nk;
+                }
                 if (wall_viscosity > 0) {
                     const double F = kernel.gradient_factor(std::sqrt(r2));
                     const double m_k = rho0_i * w.area[k] * dx;

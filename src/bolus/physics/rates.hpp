@@ -9,6 +9,7 @@
 // 2009) and XSPH drift (Monaghan 1989).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -28,7 +29,10 @@ struct ParticleView {
 struct WallView {
     std::span<const Vec3> position, velocity, normal;
     std::span<const double> area;
-    std::span<const std::uint32_t> body;
+    std::span<const std::uint32_t> body, triangle;
+    // Per body: current vertices and triangles (the penalty measures distance to the triangle).
+    std::vector<std::span<const Vec3>> vertices;
+    std::vector<std::span<const std::array<std::uint32_t, 3>>> triangles;
     std::size_t body_count = 0;
     std::vector<Vec3> torque_points;  // one per body
 };

@@ -4,23 +4,28 @@
 //
 //   a_a += sum_k w_k(t) R(d) n_k,    R(d) = D / d [ (r0 / d)^p1 - (r0 / d)^p2 ]   for d < r0,
 //
-// d = (x_a - x_k) . n_k the normal distance in front of wall sample k, n_k its unit normal
+// d = (x_a - x_k) . n_k the normal distance in front of wall sample k (the distance to the
+// sample's triangle where the particle is not over it: see physics/rates.cpp), n_k its unit normal
 // (pointing into the fluid), t the tangential distance, and D = strength * c^2 (m^2/s^2).
 // Monaghan's own pair is p1 = 12, p2 = 4, with r0 the initial particle spacing.
 //
 // Real meshes are sampled at about the particle spacing but irregularly, so each sample's
 // push is weighted by w_k = A_k W2(t; dx), a 2-D cubic spline over the tangential distance
 // times the sample's area: sum_k w_k ~ 1 over a flat wall, so the force does not depend on how
-// densely a wall happens to be sampled. Behind the wall (d < r0 / 2) the push is held at
-// R(r0 / 2): a particle that got that deep (which the energy barrier makes all but
-// impossible) is still pushed back out, with a finite force.
+// densely a wall happens to be sampled. Closer than 3/4 r0 the push is held at R(3/4 r0)
+// = 37.9 D / r0 and so it stays down to r0 / 2 behind the wall: a particle that got that
+// deep is pushed back out with a force the time-step rules can follow (an unbounded
+// (r0/d)^13 would give one particle kicks of thousands of m/s in a single step). A sample acts only on particles
+// with d > -r0 / 2: the far face of a thin closed body, or a face of one body lying on another
+// body's wall, must not push the fluid on the other side through it.
 //
 // Stiffness: near d = r0 the penalty is a spring of stiffness dR/dd = -D (p1 - p2) / r0^2, so an
 // explicit step needs omega dt = sqrt(D (p1 - p2)) dt / r0 below about 0.5
 // (penalty_time_step). With r0 = dx / 2 and D = 0.02 c^2 that limit, 0.62 dx / c, is just
 // above eq. 5's 0.5 h / c = 0.65 dx / c at h = 1.3 dx: the default strength is the stiffest
-// that does not shorten the step. The energy barrier from r0 to r0 / 2 is 337 D = 6.7 c^2 per
-// unit mass, far above the 0.005 c^2 of a particle arriving at V_max = c / 10.
+// that does not shorten the step. The energy barrier from r0 to 3/4 r0 is 2.0 D = 0.04 c^2 per
+// unit mass to 3/4 r0, and 0.95 c^2 more to r0 / 2 behind: a particle must arrive faster than
+// 1.4 c to pass, against 0.005 c^2 for one at V_max = c / 10.
 #pragma once
 
 #include <cmath>
@@ -42,8 +47,8 @@ inline double int_pow(double x, int n) {
 
 // R(d) of the header, m/s^2; zero at and beyond r0.
 inline double penalty_acceleration(double d, const PenaltyParams& p) {
-    if (d >= p.range) return 0;
-    const double d_eff = d > 0.5 * p.range ? d : 0.5 * p.range;
+    if (d >= p.range || d <= -0.5 * p.range) return 0;
+    const double d_eff = d > 0.75 * p.range ? d : 0.75 * p.range;
     const double ratio = p.range / d_eff;
     return p.strength / d_eff * (int_pow(ratio, p.p1) - int_pow(ratio, p.p2));
 }

@@ -385,6 +385,13 @@ Table build_scene_schema() {
                  .at_most(1)
                  .describe("The delta-SPH density diffusion coefficient (Molteni & Colagrossi "
                            "2009); 0 is off."));
+    add(sim, s::number("settle_time")
+                 .with_default(d.settle_time)
+                 .with_unit("s")
+                 .at_least(0)
+                 .describe("Settling phase: before this time velocities relax towards rest with a "
+                           "time constant of settle_time / 10 (dynamic relaxation), so the run "
+                           "starts from equilibrium; 0 switches it off."));
     add(sim, s::number("xsph").with_default(d.xsph).with_unit("1").at_least(0).at_most(1).describe(
                  "The XSPH velocity smoothing epsilon (Monaghan 1989); 0 is off."));
 
@@ -480,6 +487,7 @@ class Converter {
         c.min_time_step = sim.number("min_time_step");
         c.density_diffusion = sim.number("density_diffusion");
         c.xsph = sim.number("xsph");
+        c.settle_time = sim.number("settle_time");
 
         const s::Reader penalty = *root.table("penalty");
         c.penalty_strength = penalty.number("strength");

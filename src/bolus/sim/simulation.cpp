@@ -217,7 +217,11 @@ void Simulation::build_walls() {
         walls_.add(std::move(body), wall_sample_spacing());
     }
     wall_view_.body_count = walls_.bodies().size();
-    for (const auto& b : walls_.bodies()) wall_view_.torque_points.push_back(b.torque_point);
+    for (const auto& b : walls_.bodies()) {
+        wall_view_.torque_points.push_back(b.torque_point);
+        wall_view_.vertices.push_back(b.vertices);
+        wall_view_.triangles.push_back(b.rest_mesh.triangles);
+    }
 }
 
 bool Simulation::lists_need_rebuild() const {
@@ -295,6 +299,7 @@ void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
     wall_view_.normal = ws.normal;
     wall_view_.area = ws.area;
     wall_view_.body = ws.body;
+    wall_view_.triangle = ws.triangle;
     const ParticleView view{x, v, rho, pressure, store_[f_.mass], store_[f_.viscosity],
                             store_[f_.rest_density]};
     rates_.acceleration = store_[f_.acceleration];
@@ -325,6 +330,12 @@ void Simulation::step() {
                                                  : std::span<const Vec3>());
     time_ += dt;
     ++step_;
+    if (time_ < scene_.settle_time) {
+        // Dynamic relaxation (settling phase): v <- v exp(-dt / tau), tau = settle_time / 10.
+        const double factor = std::exp(-dt * 10 / scene_.settle_time);
+        auto v = store_[f_.velocity];
+        parallel_for(n, [&](std::size_t i) { v[i] *= factor; });
+    }
     walls_.move_vertices(time_);
     compute_pressure(store_, f_, bodies_, store_[f_.density], store_[f_.pressure]);
     check_state();

@@ -76,47 +76,70 @@ Table read_front_csv(const std::filesystem::path& file) {
 
 }  // namespace
 
-CaseResult validate_hydrostatic(CaseSize size) {
-    const double dx = size == CaseSize::quick ? 0.01 : 0.005;
+std::vector<CaseResult> validate_hydrostatic(CaseSize size) {
+    const double dx = size == CaseSize::quick ? 0.005 : 0.0025;  // H / dx = 40 or 80
     const double H = 0.2;
     SceneConfig s;
     s.name = "hydrostatic";
     s.source_file = "validation:hydrostatic";
     s.spacing = dx;
     s.max_speed = std::sqrt(2 * g * H);
+    s.settle_time = 0.4;  // relax the start-up pressure waves, then measure at rest
     s.domain_min = {-0.05, -0.05, -0.05};
     s.domain_max = {0.15, 0.15, 0.4};
     FluidConfig water;
     water.name = "water";
-    water.viscosity = 0.05;  // damps the start-up acoustic waves; statics do not depend on it
     water.region = box_region({0, 0, 0}, {0.1, 0.1, H});
     s.fluids.push_back(water);
     s.walls.push_back(tank_wall("tank", {0, 0, 0}, {0.1, 0.1, 0.3}, {"+z"}));
     Simulation sim(s);
-    run_until(sim, 1.0);
+    run_until(sim, 0.6);
 
-    // Bottom layer pressure against rho0 g (H_surface - z), the surface at the top layer + dx/2.
+    // The pressure along the column, away from the walls (z >= 2h, below the surface layer),
+    // against rho0 g (H - z), H the surface (top layer + dx/2); and the bottom pressure from a
+    // least-squares line through that profile, extrapolated to the floor z = 0.
     const auto x = sim.particles()[sim.fields().position];
     const auto p = sim.particles()[sim.fields().pressure];
-    double z_min = 1e300, z_max = -1e300;
-    for (const Vec3& xi : x) {
-        z_min = std::min(z_min, xi.z);
-        z_max = std::max(z_max, xi.z);
+    const double h = s.h_over_dx * dx;
+    double z_max = -1e300;
+    for (const Vec3& xi : x) z_max = std::max(z_max, xi.z);
+    const double surface = z_max + 0.5 * dx, p_bottom = 1000 * g * surface;
+    // Layers of one spacing, averaged: single WCSPH particle pressures are noisy.
+    const int layers = static_cast<int>(surface / dx) + 1;
+    std::vector<double> layer_p(layers, 0), layer_z(layers, 0);
+    std::vector<int> layer_n(layers, 0);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        const Vec3& xi = x[i];
+        const bool interior = xi.z >= 2 * h && xi.z <= surface - 2 * h && xi.x >= 2 * h &&
+                              xi.x <= 0.1 - 2 * h && xi.y >= 2 * h && xi.y <= 0.1 - 2 * h;
+        if (!interior) continue;
+        const int k = std::clamp(static_cast<int>(xi.z / dx), 0, layers - 1);
+        layer_p[k] += p[i];
+        layer_z[k] += xi.z;
+        ++layer_n[k];
     }
-    double p_sum = 0, z_sum = 0;
+    double sz = 0, sp = 0, szz = 0, szp = 0, worst_profile = 0;
     int count = 0;
-    for (std::size_t i = 0; i < x.size(); ++i)
-        if (x[i].z < z_min + 0.5 * dx) {
-            p_sum += p[i];
-            z_sum += x[i].z;
-            ++count;
-        }
-    const double surface = z_max + 0.5 * dx;
-    const double measured = p_sum / count, expected = 1000 * g * (surface - z_sum / count);
-    CaseResult r{"hydrostatic", "bottom-layer pressure error", 100 * std::abs(measured - expected) / expected, 2.0, "%",
-                 fmt::format("p = {:.1f} Pa, rho g (H - z) = {:.1f} Pa, {} particles, t = {:.2f} s",
-                             measured, expected, x.size(), sim.time())};
-    return r;
+    for (int k = 0; k < layers; ++k) {
+        if (layer_n[k] == 0) continue;
+        const double z = layer_z[k] / layer_n[k], pk = layer_p[k] / layer_n[k];
+        sz += z;
+        sp += pk;
+        szz += z * z;
+        szp += z * pk;
+        ++count;
+        worst_profile = std::max(worst_profile, std::abs(pk - 1000 * g * (surface - z)) / p_bottom);
+    }
+    const double slope = (count * szp - sz * sp) / (count * szz - sz * sz);
+    const double intercept = (sp - slope * sz) / count;
+    const double bottom_error = std::abs(intercept - p_bottom) / p_bottom;
+    const std::string detail = fmt::format(
+        "p(0) = {:.1f} Pa against rho g H = {:.1f} Pa; dp/dz = {:.1f} Pa/m against {:.1f}; "
+        "{} particles, t = {:.2f} s",
+        intercept, p_bottom, slope, -1000 * g, x.size(), sim.time());
+    return {{"hydrostatic", "bottom pressure error (profile fit at z = 0)", 100 * bottom_error, 2.0, "%", detail},
+            {"hydrostatic-column", "worst layer-mean pressure error (z >= 2h)", 100 * worst_profile, 5.0,
+             "%", detail}};
 }
 
 CaseResult validate_dam_break(CaseSize size, const std::filesystem::path& shared_dir) {
@@ -141,9 +164,21 @@ CaseResult validate_dam_break(CaseSize size, const std::filesystem::path& shared
     const Table ko = read_front_csv(shared_dir / "koshizuka_oka_1996_front.csv");
     const Table mm = read_front_csv(shared_dir / "martin_moyce_1952_n2_2_a225in.csv");
     const double time_scale = std::sqrt(2 * g / a);  // T = t sqrt(2 g / a)
+    // The front: the leading edge of the particle farthest along the floor, among particles
+    // that are part of the flow (spray, a particle with fewer than 4 neighbours within 1.5 dx,
+    // is not the front an experiment films).
     auto front = [&] {
+        const auto x = sim.particles()[sim.fields().position];
+        CellGrid grid;
+        const PeriodicBox box{s.domain_min, s.domain_max, s.periodic};
+        grid.build(x, 1.5 * dx, box);
         double xf = 0;
-        for (const Vec3& xi : sim.particles()[sim.fields().position]) xf = std::max(xf, xi.x);
+        for (const Vec3& xi : x) {
+            if (xi.x <= xf) continue;
+            int near = 0;
+            grid.for_each_near(xi, [&](std::uint32_t j) { near += norm2(box.separation(xi, x[j])) < 2.25 * dx * dx; });
+            if (near - 1 >= 4) xf = xi.x;
+        }
         return (xf + 0.5 * dx) / a;
     };
     // Walk through the reference times T <= 3 in order, recording the simulated front at each.
@@ -272,9 +307,11 @@ CaseResult validate_paddle_leak(CaseSize size) {
     water.name = "water";
     water.region = box_region({0, 0, 0}, {Lx, Ly, 0.12});
     s.fluids.push_back(water);
-    s.walls.push_back(tank_wall("tank", {0, 0, 0}, {Lx, Ly, Lz}, {"+z"}));
+    // A closed tank, so that nothing leaves it but through a wall.
+    s.walls.push_back(tank_wall("tank", {0, 0, 0}, {Lx, Ly, Lz}, {}));
     // A closed paddle, 3 dx thick, swinging +-40 degrees about a horizontal axis twice a second.
-    WallConfig paddle = box_wall("paddle", {0.15 - 1.5 * dx, 0, 0.03}, {0.15 + 1.5 * dx, Ly, 0.22}, {});
+    // The paddle clears the tank's front and back walls by a spacing.
+    WallConfig paddle = box_wall("paddle", {0.15 - 1.5 * dx, dx, 0.03}, {0.15 + 1.5 * dx, Ly - dx, 0.22}, {});
     paddle.motion.pivot = {0.15, 0.5 * Ly, 0.22};
     paddle.motion.axis = {0, 1, 0};
     paddle.motion.angle.kind = ProfileConfig::Kind::sinusoid;
@@ -289,18 +326,20 @@ CaseResult validate_paddle_leak(CaseSize size) {
     const RigidMotion motion(paddle.motion);
     int worst = 0;
     std::string detail;
-    for (double t = 0.1; t <= 1.0 + 1e-9; t += 0.1) {
+    const double duration = size == CaseSize::quick ? 0.5 : 1.0;  // one or two periods
+    for (double t = 0.1 * duration; t <= duration + 1e-9; t += 0.1 * duration) {
         run_until(sim, t);
         const Pose pose = motion.pose(sim.time());
         const Mat3 back = transpose(pose.rotation);
         int leaked = 0;
         for (const Vec3& x : sim.particles()[sim.fields().position]) {
             const bool outside_tank = x.x < -0.5 * dx || x.x > Lx + 0.5 * dx || x.y < -0.5 * dx ||
-                                      x.y > Ly + 0.5 * dx || x.z < -0.5 * dx;
+                                      x.y > Ly + 0.5 * dx || x.z < -0.5 * dx || x.z > Lz + 0.5 * dx;
             // In the paddle's own frame: inside its box, shrunk by a quarter spacing.
             const Vec3 local = back * (x - pose.pivot - pose.translation) + pose.pivot;
             const bool in_paddle = std::abs(local.x - 0.15) < 1.25 * dx && local.z > 0.03 + 0.25 * dx &&
-                                   local.z < 0.22 - 0.25 * dx;
+                                   local.z < 0.22 - 0.25 * dx && local.y > 1.25 * dx &&
+                                   local.y < Ly - 1.25 * dx;
             if (outside_tank || in_paddle) ++leaked;
         }
         worst = std::max(worst, leaked);
@@ -342,9 +381,12 @@ std::vector<CaseResult> run_validation(const std::string& group, bool full,
                                        const std::filesystem::path& /*out_dir*/) {
     const CaseSize size = full ? CaseSize::full : CaseSize::quick;
     if (group == "fluid") {
-        return {validate_hydrostatic(size), validate_dam_break(size, shared_validation_dir()),
-                validate_poiseuille(size), validate_couette(size), validate_paddle_leak(size),
-                validate_mass_conservation(size)};
+        std::vector<CaseResult> results = validate_hydrostatic(size);
+        for (auto&& r : {validate_dam_break(size, shared_validation_dir()), validate_poiseuille(size),
+                         validate_couette(size), validate_paddle_leak(size),
+                         validate_mass_conservation(size)})
+            results.push_back(r);
+        return results;
     }
     throw InputError(fmt::format("bolus validate: unknown group '{}' (groups: fluid)", group));
 }

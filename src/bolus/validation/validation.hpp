@@ -23,7 +23,8 @@ struct CaseResult {
 // Size of a case: quick runs in seconds (ctest), full at a finer spacing (bolus validate --full).
 enum class CaseSize { quick, full };
 
-CaseResult validate_hydrostatic(CaseSize size);
+// Two results: the bottom pressure (2 %) and the pressure along the column (5 %).
+std::vector<CaseResult> validate_hydrostatic(CaseSize size);
 CaseResult validate_dam_break(CaseSize size, const std::filesystem::path& shared_dir);
 CaseResult validate_poiseuille(CaseSize size);
 CaseResult validate_couette(CaseSize size);
