@@ -1,0 +1,99 @@
+// `bolus run` end to end: every built-in scene runs a few steps into an output folder, and a
+// run stopped after a checkpoint and resumed ends bitwise identical to an uninterrupted one.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "bolus/core/error.hpp"
+#include "bolus/scene/builtin_scenes.hpp"
+#include "bolus/sim/runner.hpp"
+
+using namespace bolus;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / ("bolus_runner_test_" + name);
+    fs::remove_all(dir);
+    return dir;
+}
+
+}  // namespace
+
+TEST(Runner, EveryBuiltinSceneRunsAFewSteps) {
+    for (const std::string& name : builtin_scene_names()) {
+        RunOptions options;
+        options.out_dir = fresh_dir("smoke_" + name);
+        options.quiet = true;
+        options.stop_after_steps = 3;
+        const SceneSource source = read_scene_source(name, {});
+        const RunResult r = run_scene(source, options);
+        EXPECT_EQ(r.steps, 3) << name;
+        EXPECT_GT(r.particles, 0u) << name;
+        EXPECT_TRUE(fs::exists(options.out_dir / "run.pvd")) << name;
+        EXPECT_TRUE(fs::exists(options.out_dir / "frames" / "particles_000000.vtu")) << name;
+        EXPECT_TRUE(fs::exists(options.out_dir / "probes.csv")) << name;
+        EXPECT_NE(read(options.out_dir / "summary.json").find("\"status\": \"stopped\""), std::string::npos) << name;
+        fs::remove_all(options.out_dir);
+    }
+}
+
+TEST(Runner, ResumedRunMatchesUninterruptedBitwise) {
+    const SceneSource source = read_scene_source(
+        "hydrostatic", {"simulation.spacing=0.02", "output.checkpoint_every_steps=25",
+                        "simulation.output_interval=0.005"});
+    RunOptions whole;
+    whole.out_dir = fresh_dir("whole");
+    whole.quiet = true;
+    whole.end_time = 0.03;
+    run_scene(source, whole);
+
+    RunOptions part = whole;
+    part.out_dir = fresh_dir("part");
+    part.stop_after_steps = 60;  // "killed" after the checkpoint at step 50
+    run_scene(source, part);
+    RunOptions rest;
+    rest.quiet = true;
+    const RunResult resumed = resume_run(part.out_dir, rest);
+    EXPECT_TRUE(resumed.finished);
+
+    // The final checkpoints (written at the end of each run) are the same bytes.
+    auto last = [](const fs::path& dir) {
+        fs::path best;
+        for (const auto& e : fs::directory_iterator(dir / "checkpoints"))
+            if (best.empty() || e.path() > best) best = e.path();
+        return best;
+    };
+    ASSERT_EQ(last(whole.out_dir).filename(), last(part.out_dir).filename());
+    EXPECT_EQ(read(last(whole.out_dir)), read(last(part.out_dir)));
+    EXPECT_EQ(read(whole.out_dir / "probes.csv"), read(part.out_dir / "probes.csv"));
+    EXPECT_EQ(read(whole.out_dir / "run.pvd"), read(part.out_dir / "run.pvd"));
+    fs::remove_all(whole.out_dir);
+    fs::remove_all(part.out_dir);
+}
+
+TEST(Runner, UnknownSceneListsTheBuiltins) {
+    try {
+        read_scene_source("no-such-scene", {});
+        FAIL() << "expected an InputError";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("dam-break"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Runner, ResumeWithoutCheckpointIsAnInputError) {
+    const fs::path dir = fresh_dir("empty");
+    fs::create_directories(dir);
+    EXPECT_THROW(resume_run(dir, RunOptions{}), InputError);
+    fs::remove_all(dir);
+}
