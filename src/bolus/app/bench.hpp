@@ -6,7 +6,7 @@
 namespace bolus {
 
 struct BenchOptions {
-    long long particles = 200000;  // approximate particle count
+    long long particles = 210000;  // approximate particle count (at least 200,000 in the tank)
     int steps = 200;               // steps timed (after a few warm-up steps)
 };
 

@@ -112,7 +112,12 @@ int main(int argc, char** argv) {
         if (*bench) return bolus::run_benchmark(bench_case, bench_options);
         if (*mesh_info) {
             const auto mesh = bolus::load_mesh(mesh_file, units == "mm" ? 1e-3 : 1.0);
-            fmt::print("{}", bolus::format_report(bolus::analyse_mesh(mesh)));
+            auto report = bolus::analyse_mesh(mesh);
+            // The units guess is about the file's own numbers, before --units scales them.
+            const auto raw = units == "mm" ? bolus::analyse_mesh(bolus::load_mesh(mesh_file, 1.0)) : report;
+            report.units_guess = raw.units_guess;
+            report.units_explanation = raw.units_explanation;
+            fmt::print("{}", bolus::format_report(report));
             return 0;
         }
         if (*reference) {

@@ -195,7 +195,7 @@ private:
         const double rate = wall > 0 ? steps / wall : 0;
         const double fraction = end_time_ > 0 ? sim_.time() / end_time_ : 1;
         const double sim_rate = wall > 0 ? (sim_.time() - progress_first_time_) / wall : 0;
-        const double eta = sim_rate > 0 ? (end_time_ - sim_.time()) / sim_rate : 0;
+        const double eta = sim_rate > 0 ? std::max(0.0, end_time_ - sim_.time()) / sim_rate : 0;
         fmt::print(stderr, "{}t = {:.4f} s of {:.4g} ({:5.1f} %)  {:.0f} steps/s  {:.3g} particle-steps/s  ETA {:.0f} s{}",
                    isatty(2) ? "\r" : "", sim_.time(), end_time_, 100 * fraction, rate,
                    rate * static_cast<double>(sim_.particles().size()), eta,
