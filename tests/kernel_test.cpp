@@ -34,7 +34,8 @@ TYPED_TEST(KernelTest, LatticeSumIsNearOne) {
     double sum = 0;
     for (int i = -4; i <= 4; ++i)
         for (int j = -4; j <= 4; ++j)
-            for (int l = -4; l <= 4; ++l) sum += k.value(dx * std::sqrt(double(i * i + j * j + l * l)));
+            for (int l = -4; l <= 4; ++l)
+                sum += k.value(dx * std::sqrt(double(i * i + j * j + l * l)));
     EXPECT_NEAR(sum, 1.0, 0.02);
 }
 

@@ -16,11 +16,14 @@ std::vector<Vec3> random_points(std::size_t n, Vec3 lo, Vec3 hi, unsigned seed) 
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(0, 1);
     std::vector<Vec3> p(n);
-    for (auto& x : p) x = {lo.x + u(rng) * (hi.x - lo.x), lo.y + u(rng) * (hi.y - lo.y), lo.z + u(rng) * (hi.z - lo.z)};
+    for (auto& x : p)
+        x = {lo.x + u(rng) * (hi.x - lo.x), lo.y + u(rng) * (hi.y - lo.y),
+             lo.z + u(rng) * (hi.z - lo.z)};
     return p;
 }
 
-void expect_matches_brute_force(const std::vector<Vec3>& points, double radius, const PeriodicBox& box) {
+void expect_matches_brute_force(const std::vector<Vec3>& points, double radius,
+                                const PeriodicBox& box) {
     CellGrid grid;
     grid.build(points, radius, box);
     NeighbourLists lists;
@@ -46,7 +49,8 @@ TEST(Neighbours, MatchBruteForce) {
 
 TEST(Neighbours, MatchBruteForcePeriodic) {
     const auto points = random_points(1500, {0, 0, 0}, {1, 0.6, 0.4}, 2);
-    expect_matches_brute_force(points, 0.09, PeriodicBox{{0, 0, 0}, {1, 0.6, 0.4}, {true, false, true}});
+    expect_matches_brute_force(points, 0.09,
+                               PeriodicBox{{0, 0, 0}, {1, 0.6, 0.4}, {true, false, true}});
 }
 
 TEST(Neighbours, HalfListsHoldEachPairOnce) {
@@ -70,7 +74,8 @@ TEST(Neighbours, HalfListsHoldEachPairOnce) {
 TEST(Neighbours, PeriodicAxisWithFewCells) {
     // Only two cells across the periodic axis: each cell must still be visited once.
     const auto points = random_points(400, {0, 0, 0}, {0.25, 1, 1}, 3);
-    expect_matches_brute_force(points, 0.1, PeriodicBox{{0, 0, 0}, {0.25, 1, 1}, {true, false, false}});
+    expect_matches_brute_force(points, 0.1,
+                               PeriodicBox{{0, 0, 0}, {0.25, 1, 1}, {true, false, false}});
 }
 
 TEST(Neighbours, SortedOrderIsAPermutationGroupedByCell) {

@@ -47,7 +47,8 @@ TEST(WallPenalty, TangentialWeightSumsToOneOverAPlane) {
         double sum = 0;
         for (int i = -20; i <= 20; ++i)
             for (int j = -20; j <= 20; ++j)
-                sum += ds * ds * tangential_weight_density(std::hypot(i * ds + 0.1, j * ds - 0.05), 1.0);
+                sum += ds * ds *
+                       tangential_weight_density(std::hypot(i * ds + 0.1, j * ds - 0.05), 1.0);
         EXPECT_NEAR(sum, 1.0, 0.01) << "ds = " << ds;
     }
 }
@@ -74,7 +75,8 @@ Cloud random_cloud(std::size_t n, unsigned seed) {
     for (int i = 0; i < 8; ++i)
         for (int j = 0; j < 8; ++j)
             for (int k = 0; k < 8 && c.x.size() < n; ++k) {
-                c.x.push_back(Vec3{double(i), double(j), double(k)} * 0.01 + Vec3{u(rng), u(rng), u(rng)} * 0.002);
+                c.x.push_back(Vec3{double(i), double(j), double(k)} * 0.01 +
+                              Vec3{u(rng), u(rng), u(rng)} * 0.002);
                 c.v.push_back(Vec3{u(rng), u(rng), u(rng)});
                 c.rho.push_back(1000 + 10 * u(rng));
                 c.p.push_back(1000 * u(rng));
@@ -115,7 +117,8 @@ TEST(Rates, ParticlePairsConserveMomentum) {
         Vec3 total{}, scale{};
         for (std::size_t i = 0; i < a.size(); ++i) {
             total += c.m[i] * a[i];
-            scale += Vec3{std::abs(c.m[i] * a[i].x), std::abs(c.m[i] * a[i].y), std::abs(c.m[i] * a[i].z)};
+            scale += Vec3{std::abs(c.m[i] * a[i].x), std::abs(c.m[i] * a[i].y),
+                          std::abs(c.m[i] * a[i].z)};
         }
         EXPECT_LT(norm(total), 1e-12 * norm(scale)) << kernel_name(k);
         EXPECT_GT(norm(scale), 0);
@@ -148,7 +151,8 @@ TEST(Rates, UniformMotionHasNoViscousForceOrCompression) {
     std::vector<double> drho(c.x.size());
     Rates r{a, drho, {}, {}, {}};
     RateWorkspace work;
-    evaluate_rates({c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0}, pairs, WallView{}, wall_pairs, s, r, work);
+    evaluate_rates({c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0}, pairs, WallView{}, wall_pairs, s, r,
+                   work);
     const std::size_t centre = 3 * 64 + 3 * 8 + 3;
     EXPECT_NEAR(drho[centre], 0, 1e-9);
     EXPECT_NEAR(a[centre].x, 0, 1e-9);

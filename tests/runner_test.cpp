@@ -43,7 +43,9 @@ TEST(Runner, EveryBuiltinSceneRunsAFewSteps) {
         EXPECT_TRUE(fs::exists(options.out_dir / "run.pvd")) << name;
         EXPECT_TRUE(fs::exists(options.out_dir / "frames" / "particles_000000.vtu")) << name;
         EXPECT_TRUE(fs::exists(options.out_dir / "probes.csv")) << name;
-        EXPECT_NE(read(options.out_dir / "summary.json").find("\"status\": \"stopped\""), std::string::npos) << name;
+        EXPECT_NE(read(options.out_dir / "summary.json").find("\"status\": \"stopped\""),
+                  std::string::npos)
+            << name;
         fs::remove_all(options.out_dir);
     }
 }

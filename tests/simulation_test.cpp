@@ -52,7 +52,8 @@ bool same_bits(const ParticleStore& a, const ParticleStore& b) {
             [&](const auto& col) {
                 using V = std::decay_t<decltype(col)>;
                 const auto& other = std::get<V>(b.fields()[f].data);
-                return std::memcmp(col.data(), other.data(), col.size() * sizeof(typename V::value_type)) == 0;
+                return std::memcmp(col.data(), other.data(),
+                                   col.size() * sizeof(typename V::value_type)) == 0;
             },
             a.fields()[f].data);
         if (!same && a.fields()[f].info.checkpoint) return false;

@@ -14,11 +14,15 @@ void expect_passes(const CaseResult& r) {
 }
 }  // namespace
 
-TEST(ValidationFluid, HydrostaticBottomPressure) { expect_passes(validate_hydrostatic(CaseSize::quick)[0]); }
+TEST(ValidationFluid, HydrostaticBottomPressure) {
+    expect_passes(validate_hydrostatic(CaseSize::quick)[0]);
+}
 
 // Known failure, kept visible: the layer-mean pressure along the column is off by up to 14 %
 // of rho g H (tolerance 5 %) at H / dx = 40, though the bottom pressure is within 1 %.
-TEST(ValidationFluid, DISABLED_HydrostaticColumn) { expect_passes(validate_hydrostatic(CaseSize::quick)[1]); }
+TEST(ValidationFluid, DISABLED_HydrostaticColumn) {
+    expect_passes(validate_hydrostatic(CaseSize::quick)[1]);
+}
 
 // Known failure, kept visible: the surge front runs ahead of Koshizuka & Oka by up to 19 % at
 // T = 2.7 (tolerance 10 %), and by as much at the finer spacing; see docs/validation.md.
@@ -31,7 +35,15 @@ TEST(ValidationFluid, DISABLED_DamBreak) {
 
 // Known failure, kept visible: Cleary's viscous term (paper eq. 2) on lattice-aligned shear gives
 // an effective viscosity of about 0.73 mu, so u_max is about 40 % high (tolerance 3 %).
-TEST(ValidationFluid, DISABLED_Poiseuille) { expect_passes(validate_poiseuille(CaseSize::quick)); }
-TEST(ValidationFluid, Couette) { expect_passes(validate_couette(CaseSize::quick)); }
-TEST(ValidationFluid, PaddleDoesNotLeak) { expect_passes(validate_paddle_leak(CaseSize::quick)); }
-TEST(ValidationFluid, MassConservedExactly) { expect_passes(validate_mass_conservation(CaseSize::quick)); }
+TEST(ValidationFluid, DISABLED_Poiseuille) {
+    expect_passes(validate_poiseuille(CaseSize::quick));
+}
+TEST(ValidationFluid, Couette) {
+    expect_passes(validate_couette(CaseSize::quick));
+}
+TEST(ValidationFluid, PaddleDoesNotLeak) {
+    expect_passes(validate_paddle_leak(CaseSize::quick));
+}
+TEST(ValidationFluid, MassConservedExactly) {
+    expect_passes(validate_mass_conservation(CaseSize::quick));
+}

@@ -1,8 +1,8 @@
 // The one place where bolus threads its loops: OpenMP over particles.
 #pragma once
 
-#include <cstddef>
 #include <omp.h>
+#include <cstddef>
 
 namespace bolus {
 
@@ -38,7 +38,9 @@ double parallel_max(std::size_t n, double init, Value&& value) {
     return best;
 }
 
-inline int thread_count() { return omp_get_max_threads(); }
+inline int thread_count() {
+    return omp_get_max_threads();
+}
 inline void set_thread_count(int n) {
     if (n > 0) omp_set_num_threads(n);
 }

@@ -101,7 +101,8 @@ TriangleMesh make_box_mesh(Vec3 min, Vec3 max, std::span<const std::string> open
         n[a] = std::clamp(static_cast<int>(std::lround(size[a] / shortest)), 1, 256);
     std::map<std::array<int, 3>, std::uint32_t> vertex_of;
     auto vertex = [&](std::array<int, 3> g) {
-        auto [it, fresh] = vertex_of.try_emplace(g, static_cast<std::uint32_t>(mesh.vertices.size()));
+        auto [it, fresh] =
+            vertex_of.try_emplace(g, static_cast<std::uint32_t>(mesh.vertices.size()));
         if (fresh) {
             Vec3 p;
             for (int a = 0; a < 3; ++a)

@@ -45,8 +45,10 @@ inline void predict_half_step(const IntegratorState& s, const HalfStep& half, do
     const double h = 0.5 * dt;
     parallel_for(s.position.size(), [&](std::size_t i) {
         half.position[i] = s.position[i] + h * s.velocity[i];
-        half.velocity[i] = s.velocity[i] + h * (1.5 * s.acceleration[i] - 0.5 * s.previous_acceleration[i]);
-        half.density[i] = s.density[i] + h * (1.5 * s.density_rate[i] - 0.5 * s.previous_density_rate[i]);
+        half.velocity[i] =
+            s.velocity[i] + h * (1.5 * s.acceleration[i] - 0.5 * s.previous_acceleration[i]);
+        half.density[i] =
+            s.density[i] + h * (1.5 * s.density_rate[i] - 0.5 * s.previous_density_rate[i]);
     });
 }
 

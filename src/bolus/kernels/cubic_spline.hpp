@@ -13,7 +13,8 @@ struct CubicSpline {
     double h;
     double sigma_over_h3;  // 1 / (pi h^3)
 
-    explicit CubicSpline(double h_) : h(h_), sigma_over_h3(1.0 / (std::numbers::pi * h_ * h_ * h_)) {}
+    explicit CubicSpline(double h_)
+        : h(h_), sigma_over_h3(1.0 / (std::numbers::pi * h_ * h_ * h_)) {}
 
     static constexpr double support_ratio = 2.0;  // support radius / h
     // Cleary's viscosity normalisation xi for this kernel (Cleary 1998; paper eq. 2).

@@ -30,8 +30,10 @@ inline const char* kernel_name(KernelKind k) {
 template <class F>
 decltype(auto) visit_kernel(KernelKind kind, double h, F&& f) {
     switch (kind) {
-        case KernelKind::cubic_spline: return f(CubicSpline(h));
-        case KernelKind::wendland_c2: return f(WendlandC2(h));
+        case KernelKind::cubic_spline:
+            return f(CubicSpline(h));
+        case KernelKind::wendland_c2:
+            return f(WendlandC2(h));
     }
     throw std::logic_error("unknown kernel");
 }

@@ -45,7 +45,7 @@ struct PeriodicBox {
 
 // A uniform grid of cubic-ish cells no smaller than a cut-off, over a set of points.
 class CellGrid {
-public:
+  public:
     // Bins `points` into cells of at least `min_cell` on a side. The grid spans the points'
     // bounding box, or the whole box along periodic axes (where it wraps around).
     void build(std::span<const Vec3> points, double min_cell, const PeriodicBox& box);
@@ -60,7 +60,7 @@ public:
 
     std::array<int, 3> dims() const { return dims_; }
 
-private:
+  private:
     int cell_coord(double x, int axis) const;
     std::size_t linear(int i, int j, int k) const {
         return (static_cast<std::size_t>(k) * dims_[1] + j) * dims_[0] + i;
@@ -76,7 +76,7 @@ private:
 
 // Compressed neighbour lists: the neighbours of i are indices()[offsets()[i] .. offsets()[i+1]).
 class NeighbourLists {
-public:
+  public:
     // Lists every j != i of `points` within `radius` of i (minimum image), using a grid built
     // over the same points. With `half`, only j > i: each pair once, for symmetric pair sums.
     void build(std::span<const Vec3> points, const CellGrid& grid, double radius,
@@ -95,10 +95,11 @@ public:
     std::span<const std::uint32_t> indices() const { return indices_; }
     std::size_t pair_count() const { return indices_.size(); }
     std::size_t bytes() const {
-        return indices_.capacity() * sizeof(std::uint32_t) + offsets_.capacity() * sizeof(std::uint64_t);
+        return indices_.capacity() * sizeof(std::uint32_t) +
+               offsets_.capacity() * sizeof(std::uint64_t);
     }
 
-private:
+  private:
     template <class Gather>
     void build_with(std::size_t n, Gather&& gather);
 
@@ -123,18 +124,25 @@ void CellGrid::for_each_near(const Vec3& x, F&& f) const {
     }
     for (int k = lo[2]; k <= hi[2]; ++k) {
         int kk = k;
-        if (periodic_[2]) kk = (k + dims_[2]) % dims_[2];
-        else if (k < 0 || k >= dims_[2]) continue;
+        if (periodic_[2])
+            kk = (k + dims_[2]) % dims_[2];
+        else if (k < 0 || k >= dims_[2])
+            continue;
         for (int j = lo[1]; j <= hi[1]; ++j) {
             int jj = j;
-            if (periodic_[1]) jj = (j + dims_[1]) % dims_[1];
-            else if (j < 0 || j >= dims_[1]) continue;
+            if (periodic_[1])
+                jj = (j + dims_[1]) % dims_[1];
+            else if (j < 0 || j >= dims_[1])
+                continue;
             for (int i = lo[0]; i <= hi[0]; ++i) {
                 int ii = i;
-                if (periodic_[0]) ii = (i + dims_[0]) % dims_[0];
-                else if (i < 0 || i >= dims_[0]) continue;
+                if (periodic_[0])
+                    ii = (i + dims_[0]) % dims_[0];
+                else if (i < 0 || i >= dims_[0])
+                    continue;
                 const std::size_t cell = linear(ii, jj, kk);
-                for (std::uint32_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) f(order_[s]);
+                for (std::uint32_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s)
+                    f(order_[s]);
             }
         }
     }

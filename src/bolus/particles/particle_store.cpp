@@ -36,8 +36,9 @@ void ParticleStore::permute(std::span<const std::uint32_t> order) {
 std::size_t ParticleStore::bytes_per_particle() const {
     std::size_t bytes = 0;
     for (const auto& f : fields_)
-        std::visit([&](const auto& c) { bytes += sizeof(typename std::decay_t<decltype(c)>::value_type); },
-                   f.data);
+        std::visit(
+            [&](const auto& c) { bytes += sizeof(typename std::decay_t<decltype(c)>::value_type); },
+            f.data);
     return bytes;
 }
 

@@ -38,7 +38,7 @@ struct FieldId {
 };
 
 class ParticleStore {
-public:
+  public:
     // One column's storage; the alternatives are the value types a field may have.
     using Column = std::variant<std::vector<double>, std::vector<Vec3>, std::vector<std::int32_t>,
                                 std::vector<Mat3>>;
@@ -88,7 +88,7 @@ public:
     // Approximate bytes held per particle by all fields (for the memory figures).
     std::size_t bytes_per_particle() const;
 
-private:
+  private:
     std::optional<std::size_t> find_index(const std::string& name) const;
     [[noreturn]] static void throw_duplicate(const std::string& name);
 

@@ -17,9 +17,9 @@ struct Flags {
 };
 
 template <SmoothingKernel K, bool Periodic, bool Diffusion, bool Xsph>
-void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs,
-              const WallView& w, const NeighbourLists& wall_pairs, const RateSettings& s,
-              Rates& out, RateWorkspace& work) {
+void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs, const WallView& w,
+              const NeighbourLists& wall_pairs, const RateSettings& s, Rates& out,
+              RateWorkspace& work) {
     const double support2 = kernel.support() * kernel.support();
     const double eta2 = 0.01 * s.h * s.h;
     const double xi = K::cleary_xi;
@@ -32,8 +32,8 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
     state.resize(n);
     parallel_for(n, [&](std::size_t i) {
         const double rho = p.density[i];
-        state[i] = {p.position[i], p.velocity[i], p.pressure[i] / (rho * rho), rho, p.mass[i],
-                    p.viscosity[i]};
+        state[i] = {p.position[i], p.velocity[i], p.pressure[i] / (rho * rho),
+                    rho,           p.mass[i],     p.viscosity[i]};
     });
     std::vector<RateWorkspace::Accumulator>& sums = work.sums;
     sums.resize(threads);
@@ -76,7 +76,8 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                     drho[j] -= si.m / si.rho * d;
                 }
                 // eq. 2: the bracket is symmetric in a and b, grad_b W_ba = -grad_a W_ab.
-                const double mu_pair = si.mu == sj.mu ? 2 * si.mu : cleary_pair_viscosity(si.mu, sj.mu);
+                const double mu_pair =
+                    si.mu == sj.mu ? 2 * si.mu : cleary_pair_viscosity(si.mu, sj.mu);
                 const double bracket = momentum_bracket(si.p_over_rho2, sj.p_over_rho2, si.rho,
                                                         sj.rho, mu_pair, xi, v_dot_r, r2, eta2);
                 const Vec3 push = (bracket * F) * r;
@@ -93,7 +94,8 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
             const double rho0_i = p.rest_density[i];
             const double wall_viscosity = 2 * si.mu;  // 4 mu mu / (mu + mu)
             for (const std::uint32_t k : wall_pairs.of(i)) {
-                const Vec3 r = Periodic ? s.box.separation(si.x, w.position[k]) : si.x - w.position[k];
+                const Vec3 r =
+                    Periodic ? s.box.separation(si.x, w.position[k]) : si.x - w.position[k];
                 const double r2 = norm2(r);
                 if (r2 >= support2) continue;
                 const Vec3 nk = w.normal[k];
@@ -112,14 +114,16 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                     const double distance = over_face ? d : std::sqrt(gap2);
                     const double t = std::sqrt(std::max(r2 - d * d, 0.0));
                     a_wall = (penalty_acceleration(distance, s.penalty) * w.area[k] *
-                              tangential_weight_density(t, dx)) * nk;
+                              tangential_weight_density(t, dx)) *
+                             nk;
                 }
                 if (wall_viscosity > 0) {
                     const double F = kernel.gradient_factor(std::sqrt(r2));
                     const double m_k = rho0_i * w.area[k] * dx;
                     const double v_dot_r = dot(si.v - w.velocity[k], r);
                     a_wall += (m_k * xi * wall_viscosity * v_dot_r * F /
-                               (si.rho * rho0_i * (r2 + eta2))) * r;
+                               (si.rho * rho0_i * (r2 + eta2))) *
+                              r;
                 }
                 a_i += a_wall;
                 const Vec3 reaction = -si.m * a_wall;
@@ -161,9 +165,12 @@ void dispatch(const K& kernel, Flags f, auto&&... args) {
     if constexpr (sizeof...(B) == 3) {
         evaluate<K, B...>(kernel, args...);
     } else {
-        const bool flag = sizeof...(B) == 0 ? f.periodic : (sizeof...(B) == 1 ? f.diffusion : f.xsph);
-        if (flag) dispatch<K, B..., true>(kernel, f, args...);
-        else dispatch<K, B..., false>(kernel, f, args...);
+        const bool flag =
+            sizeof...(B) == 0 ? f.periodic : (sizeof...(B) == 1 ? f.diffusion : f.xsph);
+        if (flag)
+            dispatch<K, B..., true>(kernel, f, args...);
+        else
+            dispatch<K, B..., false>(kernel, f, args...);
     }
 }
 

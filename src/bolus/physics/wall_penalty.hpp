@@ -15,9 +15,9 @@
 // densely a wall happens to be sampled. Closer than 3/4 r0 the push is held at R(3/4 r0)
 // = 37.9 D / r0 and so it stays down to r0 / 2 behind the wall: a particle that got that
 // deep is pushed back out with a force the time-step rules can follow (an unbounded
-// (r0/d)^13 would give one particle kicks of thousands of m/s in a single step). A sample acts only on particles
-// with d > -r0 / 2: the far face of a thin closed body, or a face of one body lying on another
-// body's wall, must not push the fluid on the other side through it.
+// (r0/d)^13 would give one particle kicks of thousands of m/s in a single step). A sample acts only
+// on particles with d > -r0 / 2: the far face of a thin closed body, or a face of one body lying on
+// another body's wall, must not push the fluid on the other side through it.
 //
 // Stiffness: near d = r0 the penalty is a spring of stiffness dR/dd = -D (p1 - p2) / r0^2, so an
 // explicit step needs omega dt = sqrt(D (p1 - p2)) dt / r0 below about 0.5

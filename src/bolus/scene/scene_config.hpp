@@ -17,16 +17,16 @@ namespace bolus {
 struct ProfileConfig {
     enum class Kind { constant, ramp, sinusoid, keyframes };
     Kind kind = Kind::constant;
-    double value = 0;       // constant: the value; ramp: value at start_time
-    double rate = 0;        // ramp: d(value)/dt between start_time and end_time
-    double start_time = 0;  // ramp
+    double value = 0;         // constant: the value; ramp: value at start_time
+    double rate = 0;          // ramp: d(value)/dt between start_time and end_time
+    double start_time = 0;    // ramp
     double end_time = 1e300;  // ramp: holds its last value after end_time
-    double amplitude = 0;   // sinusoid: value + amplitude * sin(2 pi (t / period) + phase)
-    double period = 1;      // sinusoid, s
-    double phase = 0;       // sinusoid, radians
-    std::string csv_file;   // keyframes: CSV path (resolved against the scene file's folder)
-    std::string csv_column; // keyframes: the column holding this profile's values
-    double csv_scale = 1;   // keyframes: SI value per CSV value (pi/180 for an angle in degrees)
+    double amplitude = 0;     // sinusoid: value + amplitude * sin(2 pi (t / period) + phase)
+    double period = 1;        // sinusoid, s
+    double phase = 0;         // sinusoid, radians
+    std::string csv_file;     // keyframes: CSV path (resolved against the scene file's folder)
+    std::string csv_column;   // keyframes: the column holding this profile's values
+    double csv_scale = 1;     // keyframes: SI value per CSV value (pi/180 for an angle in degrees)
     std::vector<double> key_times, key_values;  // keyframes, loaded from the CSV
 };
 
@@ -34,8 +34,8 @@ struct ProfileConfig {
 struct MotionConfig {
     Vec3 pivot{0, 0, 0};
     Vec3 axis{0, 0, 1};
-    ProfileConfig angle;                      // radians
-    std::array<ProfileConfig, 3> translation; // m, along x, y, z
+    ProfileConfig angle;                       // radians
+    std::array<ProfileConfig, 3> translation;  // m, along x, y, z
     bool moving() const;
 };
 
@@ -58,10 +58,10 @@ struct ShapeConfig {
 
 struct FluidConfig {
     std::string name = "fluid";
-    double density = 1000;       // rho0, kg/m^3
-    double viscosity = 1e-3;     // mu, Pa s
-    double gamma = 7;            // Tait exponent
-    ShapeConfig region;          // filled on the lattice at the scene's spacing
+    double density = 1000;    // rho0, kg/m^3
+    double viscosity = 1e-3;  // mu, Pa s
+    double gamma = 7;         // Tait exponent
+    ShapeConfig region;       // filled on the lattice at the scene's spacing
     Vec3 initial_velocity{0, 0, 0};
     bool hydrostatic_start = true;  // initial density from p = rho0 g (H - z)
 };
@@ -73,13 +73,13 @@ struct WallConfig {
     enum class Source { mesh, box };
     Source source = Source::box;
     std::string mesh_file;
-    double mesh_scale = 1;          // metres per mesh unit
+    double mesh_scale = 1;  // metres per mesh unit
     Vec3 mesh_translate{0, 0, 0};
     Vec3 box_min{0, 0, 0}, box_max{0, 0, 0};
     std::vector<std::string> box_open_faces;  // any of "-x","+x","-y","+y","-z","+z"
-    bool flip_normals = false;      // the fluid side is where the normals point
+    bool flip_normals = false;                // the fluid side is where the normals point
     MotionConfig motion;
-    Vec3 torque_point{0, 0, 0};     // torque of the reaction is taken about this point
+    Vec3 torque_point{0, 0, 0};  // torque of the reaction is taken about this point
 };
 
 struct SceneConfig {
@@ -94,13 +94,13 @@ struct SceneConfig {
     double h_over_dx = 1.3;         // smoothing length ratio
     KernelKind kernel = KernelKind::cubic_spline;
     Vec3 gravity{0, 0, -9.81};
-    double max_speed = 1;                    // V_max, m/s: c = 10 V_max (eq. 4)
-    std::optional<double> sound_speed;       // overrides 10 V_max
-    double courant = 0.5;                    // eq. 5's factor
-    double skin = 0.1;                       // neighbour-list skin, fraction of the support
-    Vec3 domain_min{-1, -1, -1}, domain_max{1, 1, 1};  // a particle outside is a failure
-    std::array<bool, 3> periodic{false, false, false}; // periodic along x, y, z (domain box)
-    Vec3 body_force{0, 0, 0};  // extra acceleration on every particle (e.g. Poiseuille drive)
+    double max_speed = 1;               // V_max, m/s: c = 10 V_max (eq. 4)
+    std::optional<double> sound_speed;  // overrides 10 V_max
+    double courant = 0.5;               // eq. 5's factor
+    double skin = 0.1;                  // neighbour-list skin, fraction of the support
+    Vec3 domain_min{-1, -1, -1}, domain_max{1, 1, 1};   // a particle outside is a failure
+    std::array<bool, 3> periodic{false, false, false};  // periodic along x, y, z (domain box)
+    Vec3 body_force{0, 0, 0};      // extra acceleration on every particle (e.g. Poiseuille drive)
     double min_time_step = 1e-12;  // a smaller step is a collapse and stops the run
     // options beyond the paper, all off by default
     double density_diffusion = 0;  // delta-SPH coefficient (Molteni & Colagrossi 2009); 0 off
@@ -113,8 +113,8 @@ struct SceneConfig {
     int penalty_p1 = 12, penalty_p2 = 4;
 
     // [output]
-    int checkpoint_every_steps = 0;       // 0: not by step count
-    double checkpoint_every_minutes = 10; // 0: not by wall time
+    int checkpoint_every_steps = 0;        // 0: not by step count
+    double checkpoint_every_minutes = 10;  // 0: not by wall time
 
     std::vector<FluidConfig> fluids;
     std::vector<WallConfig> walls;

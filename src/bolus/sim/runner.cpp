@@ -28,15 +28,17 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 std::vector<std::string> probe_columns(const Simulation& sim) {
-    std::vector<std::string> c = {"time", "dt", "step", "kinetic_energy", "max_speed", "total_mass"};
+    std::vector<std::string> c = {"time",           "dt",        "step",
+                                  "kinetic_energy", "max_speed", "total_mass"};
     for (const auto& w : sim.walls().bodies())
         for (const char* q : {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz"}) c.push_back(w.name + "_" + q);
     return c;
 }
 
 std::vector<double> probe_row(const Simulation& sim) {
-    std::vector<double> row = {sim.time(), sim.time_step(), static_cast<double>(sim.step_count()),
-                               sim.kinetic_energy(), sim.max_speed(), sim.total_mass()};
+    std::vector<double> row = {
+        sim.time(),           sim.time_step(), static_cast<double>(sim.step_count()),
+        sim.kinetic_energy(), sim.max_speed(), sim.total_mass()};
     for (std::size_t b = 0; b < sim.walls().bodies().size(); ++b) {
         const Vec3 f = sim.wall_force()[b], t = sim.wall_torque()[b];
         row.insert(row.end(), {f.x, f.y, f.z, t.x, t.y, t.z});
@@ -52,7 +54,7 @@ std::string safe_name(std::string s) {
 
 // Everything of a run that is not the simulation: the output folder and its schedule.
 class Session {
-public:
+  public:
     Session(const SceneSource& source, const RunOptions& options, bool resuming)
         : source_(source),
           options_(options),
@@ -110,7 +112,7 @@ public:
         return result;
     }
 
-private:
+  private:
     void write_run_file() const {
         const nlohmann::json run = {{"scene_text", source_.text},
                                     {"scene_name", source_.name},
@@ -130,9 +132,9 @@ private:
             int part = 1;
             for (const auto& w : sim_.walls().bodies()) {
                 // A fixed wall is written once and shown at every frame.
-                const std::string file = w.moving()
-                                             ? "frames/wall_" + safe_name(w.name) + "_" + tag + ".vtp"
-                                             : "frames/wall_" + safe_name(w.name) + ".vtp";
+                const std::string file =
+                    w.moving() ? "frames/wall_" + safe_name(w.name) + "_" + tag + ".vtp"
+                               : "frames/wall_" + safe_name(w.name) + ".vtp";
                 if (w.moving() || frame_ == 0 || !fs::exists(dir_ / file))
                     write_vtp(dir_ / file, w.vertices, w.rest_mesh.triangles,
                               {{"velocity", w.vertex_velocity}});
@@ -161,7 +163,8 @@ private:
         const nlohmann::json state = {{"simulation", sim_.checkpoint_state()},
                                       {"next_output", next_output_},
                                       {"frame", frame_}};
-        const fs::path file = dir_ / "checkpoints" / fmt::format("step_{:012d}.bin", sim_.step_count());
+        const fs::path file =
+            dir_ / "checkpoints" / fmt::format("step_{:012d}.bin", sim_.step_count());
         save_checkpoint(file, sim_.particles(), state);
         sim_.request_rebuild();  // the resumed run starts with a rebuild: so does this one
         last_checkpoint_wall_ = Clock::now();
@@ -196,7 +199,9 @@ private:
         const double fraction = end_time_ > 0 ? sim_.time() / end_time_ : 1;
         const double sim_rate = wall > 0 ? (sim_.time() - progress_first_time_) / wall : 0;
         const double eta = sim_rate > 0 ? std::max(0.0, end_time_ - sim_.time()) / sim_rate : 0;
-        fmt::print(stderr, "{}t = {:.4f} s of {:.4g} ({:5.1f} %)  {:.0f} steps/s  {:.3g} particle-steps/s  ETA {:.0f} s{}",
+        fmt::print(stderr,
+                   "{}t = {:.4f} s of {:.4g} ({:5.1f} %)  {:.0f} steps/s  {:.3g} particle-steps/s  "
+                   "ETA {:.0f} s{}",
                    isatty(2) ? "\r" : "", sim_.time(), end_time_, 100 * fraction, rate,
                    rate * static_cast<double>(sim_.particles().size()), eta,
                    isatty(2) && !final ? "   " : "\n");
@@ -212,7 +217,8 @@ private:
             r.wall_seconds > 0 ? r.steps * static_cast<double>(r.particles) / r.wall_seconds : 0;
         nlohmann::json walls = nlohmann::json::array();
         for (const auto& w : sim_.walls().bodies())
-            walls.push_back({{"name", w.name}, {"triangles", w.rest_mesh.triangles.size()},
+            walls.push_back({{"name", w.name},
+                             {"triangles", w.rest_mesh.triangles.size()},
                              {"moving", w.moving()}});
         nlohmann::json bodies = nlohmann::json::array();
         for (const auto& b : sim_.bodies()) bodies.push_back(b.name);
@@ -220,8 +226,11 @@ private:
             {"bolus_version", BOLUS_VERSION},
             {"status", failure.empty() ? (r.finished ? "finished" : "stopped") : "failed"},
             {"failure", failure},
-            {"scene", {{"name", scene_.name}, {"source", source_.name},
-                       {"overrides", source_.overrides}, {"text", source_.text}}},
+            {"scene",
+             {{"name", scene_.name},
+              {"source", source_.name},
+              {"overrides", source_.overrides},
+              {"text", source_.text}}},
             {"resumed_from", resumed_from_.string()},
             {"particles", r.particles},
             {"particle_bodies", bodies},
@@ -274,7 +283,8 @@ RunResult resume_run(const fs::path& dir, RunOptions options) {
     try {
         run = nlohmann::json::parse(in);
     } catch (const std::exception& e) {
-        throw InputError(fmt::format("{}: run.json is damaged: {}", (dir / "run.json").string(), e.what()));
+        throw InputError(
+            fmt::format("{}: run.json is damaged: {}", (dir / "run.json").string(), e.what()));
     }
     const SceneSource source{run.at("scene_text"), run.at("scene_name"),
                              run.at("base_dir").get<std::string>(),

@@ -20,18 +20,18 @@ namespace bolus {
 
 // Where a scene came from, enough to read it again on --resume.
 struct SceneSource {
-    std::string text;          // the TOML text
-    std::string name;          // file path or "builtin:<name>"
-    std::filesystem::path base_dir;  // relative paths in the scene resolve against it
+    std::string text;                    // the TOML text
+    std::string name;                    // file path or "builtin:<name>"
+    std::filesystem::path base_dir;      // relative paths in the scene resolve against it
     std::vector<std::string> overrides;  // --set key=value
 };
 
 struct RunOptions {
     std::filesystem::path out_dir = "out";
-    std::optional<double> end_time;  // overrides simulation.end_time
-    bool quiet = false;              // no progress line
-    bool write_frames = true;        // VTU/VTP frames (off for benchmarks)
-    long long stop_after_steps = -1; // testing: stop as if killed after this many steps
+    std::optional<double> end_time;   // overrides simulation.end_time
+    bool quiet = false;               // no progress line
+    bool write_frames = true;         // VTU/VTP frames (off for benchmarks)
+    long long stop_after_steps = -1;  // testing: stop as if killed after this many steps
 };
 
 struct RunResult {

@@ -14,8 +14,8 @@
 #include "bolus/geometry/inside_test.hpp"
 #include "bolus/geometry/lattice.hpp"
 #include "bolus/geometry/mesh_edges.hpp"
-#include "bolus/geometry/mesh_report.hpp"
 #include "bolus/geometry/mesh_io.hpp"
+#include "bolus/geometry/mesh_report.hpp"
 #include "bolus/geometry/shapes.hpp"
 #include "bolus/integrate/predictor_corrector.hpp"
 #include "bolus/physics/time_step.hpp"
@@ -25,12 +25,18 @@ namespace {
 
 Shape to_shape(const ShapeConfig& c) {
     switch (c.kind) {
-        case ShapeConfig::Kind::box: return Box{c.min, c.max};
-        case ShapeConfig::Kind::sphere: return Sphere{c.center, c.radius};
-        case ShapeConfig::Kind::cylinder: return Cylinder{c.center, c.axis, c.radius, c.length};
-        case ShapeConfig::Kind::ellipsoid: return Ellipsoid{c.center, c.radii};
-        case ShapeConfig::Kind::torus: return Torus{c.center, c.axis, c.radius, c.minor_radius};
-        case ShapeConfig::Kind::mesh: break;
+        case ShapeConfig::Kind::box:
+            return Box{c.min, c.max};
+        case ShapeConfig::Kind::sphere:
+            return Sphere{c.center, c.radius};
+        case ShapeConfig::Kind::cylinder:
+            return Cylinder{c.center, c.axis, c.radius, c.length};
+        case ShapeConfig::Kind::ellipsoid:
+            return Ellipsoid{c.center, c.radii};
+        case ShapeConfig::Kind::torus:
+            return Torus{c.center, c.axis, c.radius, c.minor_radius};
+        case ShapeConfig::Kind::mesh:
+            break;
     }
     throw std::logic_error("to_shape: a mesh is not a primitive");
 }
@@ -119,7 +125,8 @@ std::vector<Vec3> Simulation::clear_of_walls(std::vector<Vec3> points) const {
         if (!open_edges(body.rest_mesh).empty()) continue;
         if (signed_volume(body.rest_mesh) * (body.flip_normals ? -1 : 1) <= 0) continue;
         std::unordered_set<long long> solid;
-        for (const Vec3& q : lattice_points_inside(body.rest_mesh, lattice_block(bounding_box(body.rest_mesh), dx)))
+        for (const Vec3& q :
+             lattice_points_inside(body.rest_mesh, lattice_block(bounding_box(body.rest_mesh), dx)))
             solid.insert(lattice_key(q));
         for (std::size_t i = 0; i < points.size(); ++i)
             if (solid.count(lattice_key(points[i]))) drop[i] = 1;
@@ -158,8 +165,8 @@ void Simulation::fill_bodies() {
                 "smaller than the spacing?)",
                 s.source_file, fluid.name, dx));
         const std::int32_t body = static_cast<std::int32_t>(bodies_.size());
-        bodies_.push_back({fluid.name, TaitParams{fluid.density, sound_speed_, fluid.gamma},
-                           fluid.viscosity});
+        bodies_.push_back(
+            {fluid.name, TaitParams{fluid.density, sound_speed_, fluid.gamma}, fluid.viscosity});
         const std::size_t first = store_.append(points.size());
         auto x = store_[f_.position];
         auto v = store_[f_.velocity];
@@ -192,10 +199,10 @@ void Simulation::fill_bodies() {
     for (const Vec3& p : store_[f_.position]) {
         for (int a = 0; a < 3; ++a)
             if (p[a] < s.domain_min[a] || p[a] > s.domain_max[a])
-                throw InputError(fmt::format(
-                    "{}: a fluid particle at ({:.4g}, {:.4g}, {:.4g}) m lies outside "
-                    "simulation.domain_min/domain_max; enlarge the domain",
-                    s.source_file, p.x, p.y, p.z));
+                throw InputError(
+                    fmt::format("{}: a fluid particle at ({:.4g}, {:.4g}, {:.4g}) m lies outside "
+                                "simulation.domain_min/domain_max; enlarge the domain",
+                                s.source_file, p.x, p.y, p.z));
     }
 }
 
@@ -229,8 +236,8 @@ bool Simulation::lists_need_rebuild() const {
     const auto x = store_[f_.position];
     const bool periodic = box_.any();
     const double particle = std::sqrt(parallel_max(x.size(), 0.0, [&](std::size_t i) {
-        const Vec3 d = periodic ? box_.separation(x[i], position_at_build_[i])
-                                : x[i] - position_at_build_[i];
+        const Vec3 d =
+            periodic ? box_.separation(x[i], position_at_build_[i]) : x[i] - position_at_build_[i];
         return norm2(d);
     }));
     // The half-step positions reach up to dt/2 v further: count one step of travel as margin.
@@ -300,8 +307,8 @@ void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
     wall_view_.area = ws.area;
     wall_view_.body = ws.body;
     wall_view_.triangle = ws.triangle;
-    const ParticleView view{x, v, rho, pressure, store_[f_.mass], store_[f_.viscosity],
-                            store_[f_.rest_density]};
+    const ParticleView view{
+        x, v, rho, pressure, store_[f_.mass], store_[f_.viscosity], store_[f_.rest_density]};
     rates_.acceleration = store_[f_.acceleration];
     rates_.density_rate = store_[f_.density_rate];
     if (scene_.xsph > 0) xsph_drift_.assign(n, Vec3{});
@@ -317,17 +324,20 @@ void Simulation::step() {
     half_velocity_.resize(n);
     half_density_.resize(n);
 
-    const IntegratorState state{store_[f_.position],     store_[f_.velocity],
-                                store_[f_.density],      store_[f_.acceleration],
-                                store_[f_.density_rate], store_[f_.previous_acceleration],
+    const IntegratorState state{store_[f_.position],
+                                store_[f_.velocity],
+                                store_[f_.density],
+                                store_[f_.acceleration],
+                                store_[f_.density_rate],
+                                store_[f_.previous_acceleration],
                                 store_[f_.previous_density_rate]};
     predict_half_step(state, {half_position_, half_velocity_, half_density_}, dt);
     remember_rates();
     walls_.move_vertices(time_ + 0.5 * dt);
     walls_.update_samples(active_samples_);
     evaluate(half_position_, half_velocity_, half_density_, time_ + 0.5 * dt);
-    correct_full_step(state, dt, scene_.xsph > 0 ? std::span<const Vec3>(xsph_drift_)
-                                                 : std::span<const Vec3>());
+    correct_full_step(
+        state, dt, scene_.xsph > 0 ? std::span<const Vec3>(xsph_drift_) : std::span<const Vec3>());
     time_ += dt;
     ++step_;
     if (time_ < scene_.settle_time) {
@@ -388,7 +398,8 @@ void Simulation::check_state() const {
     const double bad = -parallel_max(n, -static_cast<double>(n), [&](std::size_t i) {
         bool ok = is_finite(x[i]) && is_finite(v[i]) && std::isfinite(rho[i]) && rho[i] > 0;
         for (int a = 0; a < 3 && ok; ++a)
-            ok = box_.periodic[a] || (x[i][a] >= scene_.domain_min[a] && x[i][a] <= scene_.domain_max[a]);
+            ok = box_.periodic[a] ||
+                 (x[i][a] >= scene_.domain_min[a] && x[i][a] <= scene_.domain_max[a]);
         return ok ? -static_cast<double>(n) : -static_cast<double>(i);
     });
     if (bad >= static_cast<double>(n)) return;
@@ -400,8 +411,7 @@ void Simulation::check_state() const {
     if (!(rho[i] > 0))
         fail(i, fmt::format("its density became {:.4g} kg/m^3", rho[i]),
              "extreme expansion: the sound speed is too low for the flow");
-    fail(i,
-         fmt::format("it left the domain at ({:.4g}, {:.4g}, {:.4g}) m", x[i].x, x[i].y, x[i].z),
+    fail(i, fmt::format("it left the domain at ({:.4g}, {:.4g}, {:.4g}) m", x[i].x, x[i].y, x[i].z),
          "a leak through a wall (a wall thinner than penalty.range, a gap in a mesh, or normals "
          "facing away from the fluid: try flip_normals), or a domain box that is too small");
 }
@@ -409,9 +419,9 @@ void Simulation::check_state() const {
 void Simulation::fail(std::size_t i, const std::string& what, const std::string& cause) const {
     const auto id = store_[f_.id];
     const auto body = store_[f_.body];
-    throw NumericalError(fmt::format(
-        "at t = {:.6g} s (step {}): particle {} of body '{}': {}.\n  likely cause: {}", time_,
-        step_, id[i], bodies_[body[i]].name, what, cause));
+    throw NumericalError(
+        fmt::format("at t = {:.6g} s (step {}): particle {} of body '{}': {}.\n  likely cause: {}",
+                    time_, step_, id[i], bodies_[body[i]].name, what, cause));
 }
 
 double Simulation::kinetic_energy() const {
@@ -433,7 +443,8 @@ double Simulation::total_mass() const {
 
 std::size_t Simulation::bytes_per_particle() const {
     const std::size_t n = std::max<std::size_t>(store_.size(), 1);
-    const std::size_t scratch = 3 * sizeof(Vec3) + 2 * sizeof(double) + sizeof(Vec3);  // half, build
+    const std::size_t scratch =
+        3 * sizeof(Vec3) + 2 * sizeof(double) + sizeof(Vec3);  // half, build
     return store_.bytes_per_particle() + scratch + (pairs_.bytes() + wall_pairs_.bytes()) / n;
 }
 

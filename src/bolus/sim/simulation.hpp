@@ -24,7 +24,8 @@ namespace bolus {
 // Handles of the fields every simulation declares.
 struct ParticleFields {
     FieldId<Vec3> position, velocity, acceleration, previous_acceleration;
-    FieldId<double> density, density_rate, previous_density_rate, pressure, mass, viscosity, rest_density;
+    FieldId<double> density, density_rate, previous_density_rate, pressure, mass, viscosity,
+        rest_density;
     FieldId<std::int32_t> id, body;
 };
 
@@ -36,7 +37,7 @@ struct ParticleBody {
 };
 
 class Simulation {
-public:
+  public:
     explicit Simulation(SceneConfig scene);
 
     // Advances one time step.
@@ -72,7 +73,7 @@ public:
     // resumed from it and the uninterrupted run sort and list the particles identically).
     void request_rebuild() { rebuild_requested_ = true; }
 
-private:
+  private:
     void fill_bodies();
     std::vector<Vec3> clear_of_walls(std::vector<Vec3> points) const;
     // Wall samples lie at most 0.87 of this apart (geometry/surface_sampling.hpp): close

@@ -21,7 +21,8 @@ void Walls::add(WallBody body, double spacing) {
         samples_.triangle.push_back(s.triangle);
         samples_.b1.push_back(s.b1);
         samples_.b2.push_back(s.b2);
-        samples_.area.push_back(triangle_area(body.rest_mesh, s.triangle) / per_triangle[s.triangle]);
+        samples_.area.push_back(triangle_area(body.rest_mesh, s.triangle) /
+                                per_triangle[s.triangle]);
     }
     const std::size_t n = samples_.body.size();
     samples_.position.resize(n);
@@ -46,7 +47,8 @@ void Walls::update_sample(std::size_t s) {
     const WallBody& body = bodies_[samples_.body[s]];
     const auto& tri = body.rest_mesh.triangles[samples_.triangle[s]];
     const double b1 = samples_.b1[s], b2 = samples_.b2[s], b0 = 1 - b1 - b2;
-    const Vec3 &x0 = body.vertices[tri[0]], &x1 = body.vertices[tri[1]], &x2 = body.vertices[tri[2]];
+    const Vec3 &x0 = body.vertices[tri[0]], &x1 = body.vertices[tri[1]],
+               &x2 = body.vertices[tri[2]];
     samples_.position[s] = b0 * x0 + b1 * x1 + b2 * x2;
     samples_.velocity[s] = b0 * body.vertex_velocity[tri[0]] + b1 * body.vertex_velocity[tri[1]] +
                            b2 * body.vertex_velocity[tri[2]];

@@ -46,7 +46,7 @@ struct WallSamples {
 };
 
 class Walls {
-public:
+  public:
     // Adds a body and samples its surface at `spacing`.
     void add(WallBody body, double spacing);
 
@@ -65,7 +65,7 @@ public:
     const WallSamples& samples() const { return samples_; }
     std::size_t size() const { return samples_.size(); }
 
-private:
+  private:
     void update_sample(std::size_t s);
 
     std::vector<WallBody> bodies_;

@@ -137,9 +137,10 @@ std::vector<CaseResult> validate_hydrostatic(CaseSize size) {
         "p(0) = {:.1f} Pa against rho g H = {:.1f} Pa; dp/dz = {:.1f} Pa/m against {:.1f}; "
         "{} particles, t = {:.2f} s",
         intercept, p_bottom, slope, -1000 * g, x.size(), sim.time());
-    return {{"hydrostatic", "bottom pressure error (profile fit at z = 0)", 100 * bottom_error, 2.0, "%", detail},
-            {"hydrostatic-column", "worst layer-mean pressure error (z >= 2h)", 100 * worst_profile, 5.0,
-             "%", detail}};
+    return {{"hydrostatic", "bottom pressure error (profile fit at z = 0)", 100 * bottom_error, 2.0,
+             "%", detail},
+            {"hydrostatic-column", "worst layer-mean pressure error (z >= 2h)", 100 * worst_profile,
+             5.0, "%", detail}};
 }
 
 CaseResult validate_dam_break(CaseSize size, const std::filesystem::path& shared_dir) {
@@ -176,7 +177,9 @@ CaseResult validate_dam_break(CaseSize size, const std::filesystem::path& shared
         for (const Vec3& xi : x) {
             if (xi.x <= xf) continue;
             int near = 0;
-            grid.for_each_near(xi, [&](std::uint32_t j) { near += norm2(box.separation(xi, x[j])) < 2.25 * dx * dx; });
+            grid.for_each_near(xi, [&](std::uint32_t j) {
+                near += norm2(box.separation(xi, x[j])) < 2.25 * dx * dx;
+            });
             if (near - 1 >= 4) xf = xi.x;
         }
         return (xf + 0.5 * dx) / a;
@@ -240,8 +243,10 @@ ChannelResult run_channel(double L, int layers, double mu, Vec3 body_force, doub
     f.region = box_region({0, 0, 0}, {width, width, L});
     s.fluids.push_back(f);
     // Each plate is the fluid-facing face of a slab, its outward normal towards the fluid.
-    s.walls.push_back(box_wall("bottom", {0, 0, -dx}, {width, width, 0}, {"-x", "+x", "-y", "+y", "-z"}));
-    WallConfig top = box_wall("top", {0, 0, L}, {width, width, L + dx}, {"-x", "+x", "-y", "+y", "+z"});
+    s.walls.push_back(
+        box_wall("bottom", {0, 0, -dx}, {width, width, 0}, {"-x", "+x", "-y", "+y", "-z"}));
+    WallConfig top =
+        box_wall("top", {0, 0, L}, {width, width, L + dx}, {"-x", "+x", "-y", "+y", "+z"});
     if (wall_speed != 0) {
         top.motion.translation[0].kind = ProfileConfig::Kind::ramp;
         top.motion.translation[0].rate = wall_speed;
@@ -311,7 +316,8 @@ CaseResult validate_paddle_leak(CaseSize size) {
     s.walls.push_back(tank_wall("tank", {0, 0, 0}, {Lx, Ly, Lz}, {}));
     // A closed paddle, 3 dx thick, swinging +-40 degrees about a horizontal axis twice a second.
     // The paddle clears the tank's front and back walls by a spacing.
-    WallConfig paddle = box_wall("paddle", {0.15 - 1.5 * dx, dx, 0.03}, {0.15 + 1.5 * dx, Ly - dx, 0.22}, {});
+    WallConfig paddle =
+        box_wall("paddle", {0.15 - 1.5 * dx, dx, 0.03}, {0.15 + 1.5 * dx, Ly - dx, 0.22}, {});
     paddle.motion.pivot = {0.15, 0.5 * Ly, 0.22};
     paddle.motion.axis = {0, 1, 0};
     paddle.motion.angle.kind = ProfileConfig::Kind::sinusoid;
@@ -320,7 +326,8 @@ CaseResult validate_paddle_leak(CaseSize size) {
     paddle.torque_point = paddle.motion.pivot;
     s.walls.push_back(paddle);
     // Tip speed: omega_max * arm = (2 pi / T) A * 0.19 m.
-    s.max_speed = 2 * std::numbers::pi / 0.5 * paddle.motion.angle.amplitude * 0.19 + std::sqrt(2 * g * 0.12);
+    s.max_speed =
+        2 * std::numbers::pi / 0.5 * paddle.motion.angle.amplitude * 0.19 + std::sqrt(2 * g * 0.12);
     Simulation sim(s);
 
     const RigidMotion motion(paddle.motion);
@@ -337,17 +344,22 @@ CaseResult validate_paddle_leak(CaseSize size) {
                                       x.y > Ly + 0.5 * dx || x.z < -0.5 * dx || x.z > Lz + 0.5 * dx;
             // In the paddle's own frame: inside its box, shrunk by a quarter spacing.
             const Vec3 local = back * (x - pose.pivot - pose.translation) + pose.pivot;
-            const bool in_paddle = std::abs(local.x - 0.15) < 1.25 * dx && local.z > 0.03 + 0.25 * dx &&
-                                   local.z < 0.22 - 0.25 * dx && local.y > 1.25 * dx &&
-                                   local.y < Ly - 1.25 * dx;
+            const bool in_paddle = std::abs(local.x - 0.15) < 1.25 * dx &&
+                                   local.z > 0.03 + 0.25 * dx && local.z < 0.22 - 0.25 * dx &&
+                                   local.y > 1.25 * dx && local.y < Ly - 1.25 * dx;
             if (outside_tank || in_paddle) ++leaked;
         }
         worst = std::max(worst, leaked);
     }
     detail = fmt::format("{} particles, {} steps, paddle tip {:.2f} m/s", sim.particles().size(),
-                         sim.step_count(), 2 * std::numbers::pi / 0.5 * paddle.motion.angle.amplitude * 0.19);
-    return {"paddle-leak", "particles through a wall (worst of 10 times)", static_cast<double>(worst), 0,
-            "particles", detail};
+                         sim.step_count(),
+                         2 * std::numbers::pi / 0.5 * paddle.motion.angle.amplitude * 0.19);
+    return {"paddle-leak",
+            "particles through a wall (worst of 10 times)",
+            static_cast<double>(worst),
+            0,
+            "particles",
+            detail};
 }
 
 CaseResult validate_mass_conservation(CaseSize size) {
@@ -368,12 +380,18 @@ CaseResult validate_mass_conservation(CaseSize size) {
     const std::size_t n0 = sim.particles().size();
     run_until(sim, 0.3);
     const double m1 = sim.total_mass();
-    return {"mass", "relative change of total mass", std::abs(m1 - m0) / m0, 0.0, "",
-            fmt::format("{} -> {} particles, mass {:.17g} -> {:.17g} kg", n0, sim.particles().size(), m0, m1)};
+    return {"mass",
+            "relative change of total mass",
+            std::abs(m1 - m0) / m0,
+            0.0,
+            "",
+            fmt::format("{} -> {} particles, mass {:.17g} -> {:.17g} kg", n0,
+                        sim.particles().size(), m0, m1)};
 }
 
 std::filesystem::path shared_validation_dir() {
-    if (const char* env = std::getenv("BOLUS_SHARED_DIR")) return std::filesystem::path(env) / "validation";
+    if (const char* env = std::getenv("BOLUS_SHARED_DIR"))
+        return std::filesystem::path(env) / "validation";
     return std::filesystem::path(BOLUS_SOURCE_DIR) / ".." / "shared" / "validation";
 }
 
@@ -382,9 +400,9 @@ std::vector<CaseResult> run_validation(const std::string& group, bool full,
     const CaseSize size = full ? CaseSize::full : CaseSize::quick;
     if (group == "fluid") {
         std::vector<CaseResult> results = validate_hydrostatic(size);
-        for (auto&& r : {validate_dam_break(size, shared_validation_dir()), validate_poiseuille(size),
-                         validate_couette(size), validate_paddle_leak(size),
-                         validate_mass_conservation(size)})
+        for (auto&& r :
+             {validate_dam_break(size, shared_validation_dir()), validate_poiseuille(size),
+              validate_couette(size), validate_paddle_leak(size), validate_mass_conservation(size)})
             results.push_back(r);
         return results;
     }
@@ -393,7 +411,8 @@ std::vector<CaseResult> run_validation(const std::string& group, bool full,
 
 bool print_validation(const std::vector<CaseResult>& results, std::FILE* out) {
     bool all = true;
-    fmt::print(out, "{:<14} {:<46} {:>12} {:>12}  {}\n", "case", "quantity", "measured", "tolerance", "result");
+    fmt::print(out, "{:<14} {:<46} {:>12} {:>12}  {}\n", "case", "quantity", "measured",
+               "tolerance", "result");
     for (const auto& r : results) {
         all = all && r.passed();
         fmt::print(out, "{:<14} {:<46} {:>10.4g} {:<2}{:>10.4g} {:<2} {}\n", r.name, r.quantity,

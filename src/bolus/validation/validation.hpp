@@ -11,12 +11,12 @@
 namespace bolus {
 
 struct CaseResult {
-    std::string name;       // e.g. "hydrostatic"
-    std::string quantity;   // what was measured, in words
-    double measured = 0;    // the error, in the unit of `tolerance`
+    std::string name;      // e.g. "hydrostatic"
+    std::string quantity;  // what was measured, in words
+    double measured = 0;   // the error, in the unit of `tolerance`
     double tolerance = 0;
-    std::string unit;       // "%", "particles", ...
-    std::string detail;     // what the numbers were
+    std::string unit;    // "%", "particles", ...
+    std::string detail;  // what the numbers were
     bool passed() const { return measured <= tolerance; }
 };
 
