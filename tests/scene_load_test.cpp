@@ -96,8 +96,20 @@ translation_y = { type = "constant", value = 0.02 }
 translation_z = { type = "keyframes", file = "jaw.csv", column = "z" }
 )";
 
+// The scene folder of these tests: a temporary folder holding the keyframe table the scenes
+// name (a scene's keyframes are read when the scene is loaded).
+const std::string& scene_dir() {
+    static const std::string dir = [] {
+        const auto d = std::filesystem::temp_directory_path() / "bolus_scene_load_test";
+        std::filesystem::create_directories(d);
+        std::ofstream(d / "jaw.csv") << "time,z,angle\n0,0,0\n0.5,-0.002,8\n1,0,0\n";
+        return d.string();
+    }();
+    return dir;
+}
+
 TEST(SceneLoad, FullSceneRoundTrips) {
-    const SceneConfig c = load_scene_text(full_scene, "full.toml", "/data/scenes", {});
+    const SceneConfig c = load_scene_text(full_scene, "full.toml", scene_dir(), {});
     EXPECT_EQ(c.name, "everything");
     EXPECT_EQ(c.description, "every key");
     EXPECT_EQ(c.source_file, "full.toml");
@@ -156,7 +168,7 @@ TEST(SceneLoad, FullSceneRoundTrips) {
     EXPECT_EQ(ring.minor_radius, 0.1);
     const ShapeConfig& bolus = c.fluids[5].region;
     EXPECT_EQ(bolus.kind, ShapeConfig::Kind::mesh);
-    EXPECT_EQ(bolus.mesh_file, "/data/scenes/meshes/bolus.stl");
+    EXPECT_EQ(bolus.mesh_file, scene_dir() + "/meshes/bolus.stl");
     EXPECT_EQ(bolus.mesh_scale, 0.001);
     EXPECT_EQ(bolus.mesh_translate, Vec3(0, 0, 0.01));
 
@@ -172,7 +184,7 @@ TEST(SceneLoad, FullSceneRoundTrips) {
 
     const WallConfig& jaw = c.walls[1];
     EXPECT_EQ(jaw.source, WallConfig::Source::mesh);
-    EXPECT_EQ(jaw.mesh_file, "/data/scenes/jaw.obj");
+    EXPECT_EQ(jaw.mesh_file, scene_dir() + "/jaw.obj");
     EXPECT_EQ(jaw.mesh_scale, 0.001);
     EXPECT_EQ(jaw.mesh_translate, Vec3(0.1, 0.2, 0.3));
     EXPECT_FALSE(jaw.flip_normals);
@@ -196,7 +208,7 @@ TEST(SceneLoad, FullSceneRoundTrips) {
     EXPECT_EQ(m.translation[1].value, 0.02);
     const ProfileConfig& z = m.translation[2];
     EXPECT_EQ(z.kind, ProfileConfig::Kind::keyframes);
-    EXPECT_EQ(z.csv_file, "/data/scenes/jaw.csv");
+    EXPECT_EQ(z.csv_file, scene_dir() + "/jaw.csv");
     EXPECT_EQ(z.csv_column, "z");
     EXPECT_EQ(z.csv_scale, 1.0);
 }
@@ -222,18 +234,18 @@ TEST(SceneLoad, AngleKeyframesAreScaledFromDegrees) {
 name = "k"
 [[wall]]
 box = { min = [0, 0, 0], max = [1, 1, 1] }
-motion = { angle = { type = "keyframes", file = "/abs/jaw.csv", column = "angle" } }
+motion = { angle = { type = "keyframes", file = "jaw.csv", column = "angle" } }
 )",
-                                          "k.toml", "/ignored", {});
+                                          "k.toml", scene_dir(), {});
     const ProfileConfig& a = c.walls[0].motion.angle;
     EXPECT_EQ(a.kind, ProfileConfig::Kind::keyframes);
-    EXPECT_EQ(a.csv_file, "/abs/jaw.csv");
+    EXPECT_EQ(a.csv_file, scene_dir() + "/jaw.csv");
     EXPECT_DOUBLE_EQ(a.csv_scale, deg);
 }
 
 TEST(SceneLoad, OverridesApplyBeforeValidation) {
     const SceneConfig c = load_scene_text(
-        full_scene, "full.toml", "",
+        full_scene, "full.toml", scene_dir(),
         {"simulation.end_time=2", "fluid[0].viscosity=0.01", "wall[1].motion.angle.amplitude=20",
          "scene.name=renamed", "simulation.kernel=cubic-spline",
          "simulation.periodic=[false, true, false]",

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "bolus/core/error.hpp"
+#include "bolus/motion/profile.hpp"
 
 namespace bolus {
 
@@ -629,6 +630,12 @@ class Converter {
                 p.csv_file = resolve(r.string("file"));
                 p.csv_column = r.string("column");
                 p.csv_scale = scale;
+                try {
+                    load_keyframes(p, p.csv_file, p.csv_column);
+                    for (double& v : p.key_values) v *= scale;  // degrees to radians for angles
+                } catch (const InputError& e) {
+                    errors_.error(r.where("file"), r.path("file"), e.what());
+                }
                 break;
         }
         return p;
