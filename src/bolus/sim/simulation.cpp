@@ -103,7 +103,7 @@ Simulation::Simulation(SceneConfig scene) : scene_(std::move(scene)) {
     rebuild_lists();
     walls_.move_vertices(0);
     walls_.update_samples(active_samples_);
-    evaluate(store_[f_.position], store_[f_.velocity], store_[f_.density], 0);
+    evaluate(store_[f_.position], store_[f_.velocity], store_[f_.density]);
     remember_rates();  // no earlier evaluation: the first prediction uses these rates as they are
     dt_ = next_time_step();
 }
@@ -296,10 +296,11 @@ void Simulation::rebuild_lists() {
 }
 
 void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
-                          std::span<const double> rho, double /*t*/) {
+                          std::span<const double> rho) {
     const std::size_t n = store_.size();
-    std::vector<double> pressure(n);
-    compute_pressure(store_, f_, bodies_, rho, pressure);
+    half_pressure_.resize(n);
+    compute_pressure(store_, f_, bodies_, rho, half_pressure_);
+    const std::span<const double> pressure = half_pressure_;
     const WallSamples& ws = walls_.samples();
     wall_view_.position = ws.position;
     wall_view_.velocity = ws.velocity;
@@ -335,7 +336,7 @@ void Simulation::step() {
     remember_rates();
     walls_.move_vertices(time_ + 0.5 * dt);
     walls_.update_samples(active_samples_);
-    evaluate(half_position_, half_velocity_, half_density_, time_ + 0.5 * dt);
+    evaluate(half_position_, half_velocity_, half_density_);
     correct_full_step(
         state, dt, scene_.xsph > 0 ? std::span<const Vec3>(xsph_drift_) : std::span<const Vec3>());
     time_ += dt;
@@ -442,10 +443,16 @@ double Simulation::total_mass() const {
 }
 
 std::size_t Simulation::bytes_per_particle() const {
+    // Everything held per particle: the fields, the step's scratch, the pair pass's workspace
+    // and the neighbour lists (their capacities, as allocated).
     const std::size_t n = std::max<std::size_t>(store_.size(), 1);
-    const std::size_t scratch =
-        3 * sizeof(Vec3) + 2 * sizeof(double) + sizeof(Vec3);  // half, build
-    return store_.bytes_per_particle() + scratch + (pairs_.bytes() + wall_pairs_.bytes()) / n;
+    auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    std::size_t scratch = bytes(half_position_) + bytes(half_velocity_) + bytes(half_density_) +
+                          bytes(half_pressure_) + bytes(position_at_build_) + bytes(xsph_drift_) +
+                          bytes(workspace_.state);
+    for (const auto& a : workspace_.sums)
+        scratch += bytes(a.acceleration) + bytes(a.density_rate) + bytes(a.drift);
+    return store_.bytes_per_particle() + (scratch + pairs_.bytes() + wall_pairs_.bytes()) / n;
 }
 
 nlohmann::json Simulation::checkpoint_state() const {

@@ -82,8 +82,8 @@ class Simulation {
     void build_walls();
     bool lists_need_rebuild() const;
     void rebuild_lists();
-    void evaluate(std::span<const Vec3> x, std::span<const Vec3> v, std::span<const double> rho,
-                  double t);
+    // Rates at the given state (the walls must already be where that state's time puts them).
+    void evaluate(std::span<const Vec3> x, std::span<const Vec3> v, std::span<const double> rho);
     void remember_rates();
     double next_time_step() const;
     void check_state() const;
@@ -108,7 +108,7 @@ class Simulation {
 
     // Half-step state and scratch, not fields: they live within one step.
     std::vector<Vec3> half_position_, half_velocity_, xsph_drift_;
-    std::vector<double> half_density_;
+    std::vector<double> half_density_, half_pressure_;
     WallView wall_view_;
     Rates rates_;
     RateWorkspace workspace_;
