@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <string>
+
+#include <unistd.h>
 
 #include "bolus/core/error.hpp"
 #include "bolus/scene/scene_schema.hpp"
@@ -12,7 +15,8 @@ using namespace bolus;
 namespace fs = std::filesystem;
 
 TEST(SceneKeyframes, CsvIsLoadedAndAnglesConverted) {
-    const fs::path dir = fs::temp_directory_path() / "bolus_scene_keyframes";
+    const fs::path dir =
+        fs::temp_directory_path() / ("bolus_scene_keyframes_" + std::to_string(::getpid()));
     fs::create_directories(dir);
     std::ofstream(dir / "jaw.csv") << "time,angle,z\n0,0,0\n0.5,8,-0.002\n1,0,0\n";
     const std::string text = R"(

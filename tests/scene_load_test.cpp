@@ -4,6 +4,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+
+#include <unistd.h>
 #include <numbers>
 
 #include "bolus/core/error.hpp"
@@ -100,7 +103,9 @@ translation_z = { type = "keyframes", file = "jaw.csv", column = "z" }
 // name (a scene's keyframes are read when the scene is loaded).
 const std::string& scene_dir() {
     static const std::string dir = [] {
-        const auto d = std::filesystem::temp_directory_path() / "bolus_scene_load_test";
+        // One folder per process: ctest runs the tests of this file in parallel processes.
+        const auto d = std::filesystem::temp_directory_path() /
+                       ("bolus_scene_load_test_" + std::to_string(::getpid()));
         std::filesystem::create_directories(d);
         std::ofstream(d / "jaw.csv") << "time,z,angle\n0,0,0\n0.5,-0.002,8\n1,0,0\n";
         return d.string();
