@@ -234,16 +234,23 @@ void Simulation::build_walls() {
 bool Simulation::lists_need_rebuild() const {
     if (rebuild_requested_) return true;
     const auto x = store_[f_.position];
+    const auto v = store_[f_.velocity];
     const bool periodic = box_.any();
-    const double particle = std::sqrt(parallel_max(x.size(), 0.0, [&](std::size_t i) {
+    // The farthest any particle has moved since the build, plus half a step at its speed: the
+    // next evaluation is at the half-step positions x + dt/2 v.
+    const double particle = parallel_max(x.size(), 0.0, [&](std::size_t i) {
         const Vec3 d =
             periodic ? box_.separation(x[i], position_at_build_[i]) : x[i] - position_at_build_[i];
-        return norm2(d);
-    }));
-    // The half-step positions reach up to dt/2 v further: count one step of travel as margin.
-    const double margin = max_speed() * dt_;
-    const double wall = walls_.max_displacement_since_build() + margin;
-    return 2 * (particle + margin) > skin_ || particle + margin + wall > skin_;
+        return norm(d) + 0.5 * dt_ * norm(v[i]);
+    });
+    double wall_speed = 0;
+    for (const auto& body : walls_.bodies())
+        if (body.moving())
+            for (const Vec3& u : body.vertex_velocity) wall_speed = std::max(wall_speed, norm2(u));
+    const double wall = walls_.max_displacement_since_build() + 0.5 * dt_ * std::sqrt(wall_speed);
+    // Two particles close in by at most twice the largest travel; a particle and a wall by the
+    // sum of theirs.
+    return 2 * particle > skin_ || particle + wall > skin_;
 }
 
 void Simulation::rebuild_lists() {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "bolus/core/error.hpp"
@@ -221,9 +222,14 @@ struct ChannelResult {
     std::string detail;
 };
 
+// jitter > 0 starts the particles from a lattice perturbed by up to jitter * dx along each axis
+// (seeded): a disordered arrangement, as in any developed flow. On the bare lattice, layers of
+// particles slide over each other and Cleary's (v_ab . r_ab) viscous form transmits too little
+// shear (docs/validation.md).
 template <class Exact>
 ChannelResult run_channel(double L, int layers, double mu, Vec3 body_force, double wall_speed,
-                          double max_speed, double t_end, Exact exact, double scale) {
+                          double max_speed, double t_end, Exact exact, double scale,
+                          double jitter = 0) {
     const double dx = L / layers;
     const double width = 10 * dx;
     SceneConfig s;
@@ -253,22 +259,35 @@ ChannelResult run_channel(double L, int layers, double mu, Vec3 body_force, doub
     }
     s.walls.push_back(top);
     Simulation sim(s);
+    if (jitter > 0) {
+        std::mt19937 rng(20261212);
+        std::uniform_real_distribution<double> u(-jitter * dx, jitter * dx);
+        for (Vec3& p : sim.particles()[sim.fields().position]) {
+            p.x += u(rng);
+            p.y += u(rng);
+            p.z = std::clamp(p.z + u(rng), 0.45 * dx, L - 0.45 * dx);
+        }
+        sim.request_rebuild();
+    }
     run_until(sim, t_end);
 
     const auto x = sim.particles()[sim.fields().position];
     const auto v = sim.particles()[sim.fields().velocity];
-    std::vector<double> sum(layers, 0);
+    // Slices one spacing thick: each slice's mean velocity against the exact profile at the
+    // slice's mean height (the wall layers sit a little off the slice centres).
+    std::vector<double> sum(layers, 0), z_sum(layers, 0);
     std::vector<int> count(layers, 0);
     for (std::size_t i = 0; i < x.size(); ++i) {
         const int k = std::clamp(static_cast<int>(x[i].z / dx), 0, layers - 1);
         sum[k] += v[i].x;
+        z_sum[k] += x[i].z;
         ++count[k];
     }
     double worst = 0;
     std::string detail;
     for (int k = 0; k < layers; ++k) {
         if (count[k] == 0) continue;
-        const double z = (k + 0.5) * dx, u = sum[k] / count[k];
+        const double z = z_sum[k] / count[k], u = sum[k] / count[k];
         worst = std::max(worst, std::abs(u - exact(z)) / scale);
         if (k % std::max(1, layers / 5) == 0 || k == layers - 1)
             detail += fmt::format("z/L={:.3f}: u={:.4g} exact {:.4g}; ", z / L, u, exact(z));
@@ -282,17 +301,18 @@ ChannelResult run_channel(double L, int layers, double mu, Vec3 body_force, doub
 CaseResult validate_poiseuille(CaseSize size) {
     const double L = 0.02, rho = 1000, mu = 1.0, nu = mu / rho, u_max = 0.01;
     const double f = 8 * nu * u_max / (L * L);  // u(z) = f z (L - z) / (2 nu)
-    const int layers = size == CaseSize::quick ? 16 : 32;
+    const int layers = size == CaseSize::quick ? 32 : 64;
     const double t_end = 6 * L * L / (std::numbers::pi * std::numbers::pi * nu);
     const auto r = run_channel(
         L, layers, mu, {f, 0, 0}, 0, u_max, t_end,
-        [&](double z) { return f * z * (L - z) / (2 * nu); }, u_max);
-    return {"poiseuille", "velocity profile error (of u_max)", 100 * r.error, 3.0, "%", r.detail};
+        [&](double z) { return f * z * (L - z) / (2 * nu); }, u_max, 0.25);
+    return {"poiseuille", "velocity profile error (of u_max), jittered start", 100 * r.error, 3.0, "%",
+            r.detail};
 }
 
 CaseResult validate_couette(CaseSize size) {
     const double L = 0.02, rho = 1000, mu = 1.0, nu = mu / rho, V = 0.01;
-    const int layers = size == CaseSize::quick ? 16 : 32;
+    const int layers = size == CaseSize::quick ? 32 : 64;
     const double t_end = 6 * L * L / (std::numbers::pi * std::numbers::pi * nu);
     const auto r = run_channel(
         L, layers, mu, {0, 0, 0}, V, V, t_end, [&](double z) { return V * z / L; }, V);
