@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <random>
 #include <sstream>
 
 #include "bolus/core/error.hpp"
@@ -222,14 +221,9 @@ struct ChannelResult {
     std::string detail;
 };
 
-// jitter > 0 starts the particles from a lattice perturbed by up to jitter * dx along each axis
-// (seeded): a disordered arrangement, as in any developed flow. On the bare lattice, layers of
-// particles slide over each other and Cleary's (v_ab . r_ab) viscous form transmits too little
-// shear (docs/validation.md).
 template <class Exact>
 ChannelResult run_channel(double L, int layers, double mu, Vec3 body_force, double wall_speed,
-                          double max_speed, double t_end, Exact exact, double scale,
-                          double jitter = 0) {
+                          double max_speed, double t_end, Exact exact, double scale) {
     const double dx = L / layers;
     const double width = 10 * dx;
     SceneConfig s;
@@ -259,16 +253,6 @@ ChannelResult run_channel(double L, int layers, double mu, Vec3 body_force, doub
     }
     s.walls.push_back(top);
     Simulation sim(s);
-    if (jitter > 0) {
-        std::mt19937 rng(20261212);
-        std::uniform_real_distribution<double> u(-jitter * dx, jitter * dx);
-        for (Vec3& p : sim.particles()[sim.fields().position]) {
-            p.x += u(rng);
-            p.y += u(rng);
-            p.z = std::clamp(p.z + u(rng), 0.45 * dx, L - 0.45 * dx);
-        }
-        sim.request_rebuild();
-    }
     run_until(sim, t_end);
 
     const auto x = sim.particles()[sim.fields().position];
@@ -305,9 +289,8 @@ CaseResult validate_poiseuille(CaseSize size) {
     const double t_end = 6 * L * L / (std::numbers::pi * std::numbers::pi * nu);
     const auto r = run_channel(
         L, layers, mu, {f, 0, 0}, 0, u_max, t_end,
-        [&](double z) { return f * z * (L - z) / (2 * nu); }, u_max, 0.25);
-    return {"poiseuille", "velocity profile error (of u_max), jittered start", 100 * r.error, 3.0, "%",
-            r.detail};
+        [&](double z) { return f * z * (L - z) / (2 * nu); }, u_max);
+    return {"poiseuille", "velocity profile error (of u_max)", 100 * r.error, 3.0, "%", r.detail};
 }
 
 CaseResult validate_couette(CaseSize size) {
