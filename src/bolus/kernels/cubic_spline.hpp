@@ -11,10 +11,11 @@ namespace bolus {
 
 struct CubicSpline {
     double h;
+    double inv_h;          // 1 / h: a multiply per pair instead of a division
     double sigma_over_h3;  // 1 / (pi h^3)
 
     explicit CubicSpline(double h_)
-        : h(h_), sigma_over_h3(1.0 / (std::numbers::pi * h_ * h_ * h_)) {}
+        : h(h_), inv_h(1.0 / h_), sigma_over_h3(1.0 / (std::numbers::pi * h_ * h_ * h_)) {}
 
     static constexpr double support_ratio = 2.0;  // support radius / h
     // Cleary's viscosity normalisation xi for this kernel (Cleary 1998; paper eq. 2).
@@ -22,7 +23,7 @@ struct CubicSpline {
     double support() const { return support_ratio * h; }
 
     double value(double r) const {
-        const double q = r / h;
+        const double q = r * inv_h;
         if (q >= 2) return 0;
         if (q < 1) return sigma_over_h3 * (1 - 1.5 * q * q + 0.75 * q * q * q);
         const double t = 2 - q;
@@ -30,7 +31,7 @@ struct CubicSpline {
     }
     // dW/dr.
     double derivative(double r) const {
-        const double q = r / h;
+        const double q = r * inv_h;
         if (q >= 2) return 0;
         if (q < 1) return sigma_over_h3 / h * (-3 * q + 2.25 * q * q);
         const double t = 2 - q;
@@ -38,7 +39,7 @@ struct CubicSpline {
     }
     // F(r) = (dW/dr) / r, so that grad_a W_ab = r_ab F(r). Finite at r -> 0.
     double gradient_factor(double r) const {
-        const double q = r / h;
+        const double q = r * inv_h;
         if (q >= 2) return 0;
         const double c = sigma_over_h3 / (h * h);
         if (q < 1) return c * (-3 + 2.25 * q);

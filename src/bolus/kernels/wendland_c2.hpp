@@ -9,10 +9,11 @@ namespace bolus {
 
 struct WendlandC2 {
     double h;
+    double inv_h;          // 1 / h: a multiply per pair instead of a division
     double sigma_over_h3;  // 21 / (16 pi h^3)
 
     explicit WendlandC2(double h_)
-        : h(h_), sigma_over_h3(21.0 / (16.0 * std::numbers::pi * h_ * h_ * h_)) {}
+        : h(h_), inv_h(1.0 / h_), sigma_over_h3(21.0 / (16.0 * std::numbers::pi * h_ * h_ * h_)) {}
 
     static constexpr double support_ratio = 2.0;
     // Cleary's xi for this kernel: the value that makes eq. 2's viscous term reproduce the
@@ -21,20 +22,20 @@ struct WendlandC2 {
     double support() const { return support_ratio * h; }
 
     double value(double r) const {
-        const double q = r / h;
+        const double q = r * inv_h;
         if (q >= 2) return 0;
         const double t = 1 - 0.5 * q;
         return sigma_over_h3 * t * t * t * t * (2 * q + 1);
     }
     // dW/dr = sigma/h^4 * (-5 q (1 - q/2)^3).
     double derivative(double r) const {
-        const double q = r / h;
+        const double q = r * inv_h;
         if (q >= 2) return 0;
         const double t = 1 - 0.5 * q;
         return sigma_over_h3 / h * (-5 * q * t * t * t);
     }
     double gradient_factor(double r) const {
-        const double q = r / h;
+        const double q = r * inv_h;
         if (q >= 2) return 0;
         const double t = 1 - 0.5 * q;
         return sigma_over_h3 / (h * h) * (-5 * t * t * t);

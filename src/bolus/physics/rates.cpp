@@ -101,7 +101,9 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                 const Vec3 nk = w.normal[k];
                 const double d = dot(r, nk);
                 Vec3 a_wall{};
-                if (d < s.penalty.range && d > -0.5 * s.penalty.range) {
+                const double t = std::sqrt(std::max(r2 - d * d, 0.0));
+                const double weight = w.area[k] * tangential_weight_density(t, dx);
+                if (weight > 0 && d < s.penalty.range && d > -0.5 * s.penalty.range) {
                     // The distance to the sample's own triangle, not to its plane: beside a
                     // convex edge (fluid going round a tooth or a paddle) the plane passes
                     // through the particle but the face is a distance away.
@@ -112,10 +114,7 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                     const double gap2 = norm2(si.x - c);
                     const bool over_face = gap2 - d * d <= 1e-6 * s.penalty.range * s.penalty.range;
                     const double distance = over_face ? d : std::sqrt(gap2);
-                    const double t = std::sqrt(std::max(r2 - d * d, 0.0));
-                    a_wall = (penalty_acceleration(distance, s.penalty) * w.area[k] *
-                              tangential_weight_density(t, dx)) *
-                             nk;
+                    a_wall = (penalty_acceleration(distance, s.penalty) * weight) * nk;
                 }
                 if (wall_viscosity > 0) {
                     const double F = kernel.gradient_factor(std::sqrt(r2));
