@@ -365,6 +365,43 @@ CaseResult validate_paddle_leak(CaseSize size) {
             detail};
 }
 
+CaseResult validate_open_wall_impact(CaseSize size) {
+    // A block of water thrown at 4 m/s against a single open square plate (one face, no
+    // thickness, no inside), gravity off: nothing may come out on the plate's far side.
+    const double dx = size == CaseSize::quick ? 0.005 : 0.0025;
+    const double speed = 4.0;
+    SceneConfig s;
+    s.name = "open-plate";
+    s.source_file = "validation:open-plate";
+    s.spacing = dx;
+    s.gravity = {0, 0, 0};
+    s.max_speed = speed;
+    s.domain_min = {-0.3, -0.3, -0.2};
+    s.domain_max = {0.3, 0.3, 0.3};
+    FluidConfig water;
+    water.name = "water";
+    water.hydrostatic_start = false;
+    water.initial_velocity = {0, 0, -speed};
+    water.region = box_region({-0.04, -0.04, 0.01}, {0.04, 0.04, 0.06});
+    s.fluids.push_back(water);
+    // The top face of a box: a plate facing +z, open on every other side.
+    s.walls.push_back(box_wall("plate", {-0.2, -0.2, -0.01}, {0.2, 0.2, 0}, {"-x", "+x", "-y", "+y", "-z"}));
+    Simulation sim(s);
+    int worst = 0;
+    const double duration = 0.04;  // the block lands after 2.5 ms and spreads 0.15 m
+    for (double t = 0.1 * duration; t <= duration + 1e-12; t += 0.1 * duration) {
+        run_until(sim, t);
+        int through = 0;
+        for (const Vec3& x : sim.particles()[sim.fields().position])
+            if (x.z < -0.25 * dx && std::abs(x.x) < 0.2 && std::abs(x.y) < 0.2) ++through;
+        worst = std::max(worst, through);
+    }
+    return {"open-plate", "particles through an open plate hit at 4 m/s", static_cast<double>(worst), 0,
+            "particles",
+            fmt::format("{} particles, {} steps, final max speed {:.2f} m/s", sim.particles().size(),
+                        sim.step_count(), sim.max_speed())};
+}
+
 CaseResult validate_mass_conservation(CaseSize size) {
     const double dx = size == CaseSize::quick ? 0.01 : 0.005;
     SceneConfig s;

@@ -29,6 +29,7 @@ CaseResult validate_dam_break(CaseSize size, const std::filesystem::path& shared
 CaseResult validate_poiseuille(CaseSize size);
 CaseResult validate_couette(CaseSize size);
 CaseResult validate_paddle_leak(CaseSize size);
+CaseResult validate_open_wall_impact(CaseSize size);
 CaseResult validate_mass_conservation(CaseSize size);
 
 // All cases of a group ("fluid"); throws InputError for an unknown group.
