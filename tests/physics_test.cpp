@@ -158,3 +158,43 @@ TEST(Rates, UniformMotionHasNoViscousForceOrCompression) {
     EXPECT_NEAR(a[centre].x, 0, 1e-9);
     EXPECT_NEAR(a[centre].z, -9.81, 1e-9);
 }
+
+TEST(Rates, DensityDiffusionSmoothsADensityBump) {
+    // One particle of a lattice at rest 1 % denser, pressures zero: with delta-SPH on, it loses
+    // density and its neighbours gain it; the total sum m_a / rho_a d rho_a / dt is zero.
+    Cloud c = random_cloud(512, 9);
+    for (std::size_t i = 0; i < c.x.size(); ++i) {
+        c.x[i] = Vec3{double(i / 64), double((i / 8) % 8), double(i % 8)} * 0.01;
+        c.v[i] = {0, 0, 0};
+        c.p[i] = 0;
+        c.rho[i] = 1000;
+        c.m[i] = 1e-3;
+    }
+    const std::size_t centre = 3 * 64 + 3 * 8 + 3;
+    c.rho[centre] = 1010;
+    const PeriodicBox box;
+    CellGrid grid, empty_grid;
+    RateSettings s;
+    s.h = 0.013;
+    s.spacing = 0.01;
+    s.sound_speed = 10;
+    s.gravity = {0, 0, 0};
+    s.density_diffusion = 0.1;
+    grid.build(c.x, 2 * s.h, box);
+    empty_grid.build({}, 1.0, box);
+    NeighbourLists pairs, wall_pairs;
+    pairs.build(c.x, grid, 2 * s.h, box, true);
+    wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * s.h, box);
+    std::vector<Vec3> a(c.x.size());
+    std::vector<double> drho(c.x.size());
+    Rates r{a, drho, {}, {}, {}};
+    RateWorkspace work;
+    evaluate_rates({c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0}, pairs, WallView{}, wall_pairs, s, r,
+                   work);
+    EXPECT_LT(drho[centre], 0);
+    EXPECT_GT(drho[centre + 1], 0);
+    EXPECT_GT(drho[centre + 64], 0);
+    double total = 0;
+    for (std::size_t i = 0; i < c.x.size(); ++i) total += c.m[i] / c.rho[i] * drho[i];
+    EXPECT_NEAR(total, 0, 1e-9 * std::abs(drho[centre]) * 1e-3);
+}

@@ -70,8 +70,10 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                 drho_i += sj.m * continuity;
                 drho[j] += si.m * continuity;
                 if constexpr (Diffusion) {
-                    // delta-SPH: 2 delta h c sum m_b/rho_b (rho_b - rho_a) r.grad W / (r^2+eta^2)
-                    const double d = 2 * diffusion * (sj.rho - si.rho) * r2 * F / (r2 + eta2);
+                    // delta-SPH (Antuono et al. 2010): delta h c sum_b V_b psi_ab . grad_a W,
+                    // psi_ab = 2 (rho_b - rho_a) (x_b - x_a) / (r^2 + eta^2): it diffuses,
+                    // lowering the denser particle of a pair (F < 0).
+                    const double d = -2 * diffusion * (sj.rho - si.rho) * r2 * F / (r2 + eta2);
                     drho_i += sj.m / sj.rho * d;
                     drho[j] -= si.m / si.rho * d;
                 }
@@ -115,6 +117,13 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                     const bool over_face = gap2 - d * d <= 1e-6 * s.penalty.range * s.penalty.range;
                     const double distance = over_face ? d : std::sqrt(gap2);
                     a_wall = (penalty_acceleration(distance, s.penalty) * weight) * nk;
+                    // The tangential part of the potential's gradient (wall_penalty.hpp).
+                    if (t > 1e-12 * dx) {
+                        const Vec3 t_hat = (r - d * nk) / t;
+                        a_wall -= (penalty_potential(distance, s.penalty) * w.area[k] *
+                                   tangential_weight_slope(t, dx)) *
+                                  t_hat;
+                    }
                 }
                 if (wall_viscosity > 0) {
                     const double F = kernel.gradient_factor(std::sqrt(r2));

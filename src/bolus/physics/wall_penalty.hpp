@@ -12,12 +12,15 @@
 // Real meshes are sampled at about the particle spacing but irregularly, so each sample's
 // push is weighted by w_k = A_k W2(t; dx), a 2-D cubic spline over the tangential distance
 // times the sample's area: sum_k w_k ~ 1 over a flat wall, so the force does not depend on how
-// densely a wall happens to be sampled. Closer than 3/4 r0 the push is held at R(3/4 r0)
-// = 37.9 D / r0 and so it stays down to r0 / 2 behind the wall: a particle that got that
-// deep is pushed back out with a force the time-step rules can follow (an unbounded
-// (r0/d)^13 would give one particle kicks of thousands of m/s in a single step). A sample acts only
-// on particles with d > -r0 / 2: the far face of a thin closed body, or a face of one body lying on
-// another body's wall, must not push the fluid on the other side through it.
+// densely a wall happens to be sampled. The force is the gradient of the potential
+// sum_k Phi(d_k) w_k(t_k), Phi' = -R: besides R w n it has the tangential part
+// -Phi(d) dw/dt t_hat. Without it the field would have a curl wherever sum_k w_k varies along
+// the wall, and a fixed wall would feed energy into fluid resting against it. Closer than 3/4 r0
+// the push is held at R(3/4 r0) = 37.9 D / r0 and so it stays down to r0 / 2 behind the wall: a
+// particle that got that deep is pushed back out with a force the time-step rules can follow (an
+// unbounded (r0/d)^13 would give one particle kicks of thousands of m/s in a single step). A sample
+// acts only on particles with d > -r0 / 2: the far face of a thin closed body, or a face of one
+// body lying on another body's wall, must not push the fluid on the other side through it.
 //
 // Stiffness: near d = r0 the penalty is a spring of stiffness dR/dd = -D (p1 - p2) / r0^2, so an
 // explicit step needs omega dt = sqrt(D (p1 - p2)) dt / r0 below about 0.5
@@ -53,6 +56,18 @@ inline double penalty_acceleration(double d, const PenaltyParams& p) {
     return p.strength / d_eff * (int_pow(ratio, p.p1) - int_pow(ratio, p.p2));
 }
 
+// The potential of R: Phi(d) = integral from d to r0 of R, so that R = -dPhi/dd; linear where R
+// is held constant (d < 3/4 r0). Zero at and beyond r0.
+inline double penalty_potential(double d, const PenaltyParams& p) {
+    if (d >= p.range || d <= -0.5 * p.range) return 0;
+    const double d_cap = 0.75 * p.range;
+    const double d_eff = d > d_cap ? d : d_cap;
+    const double ratio = p.range / d_eff;
+    const double phi =
+        p.strength * ((int_pow(ratio, p.p1) - 1) / p.p1 - (int_pow(ratio, p.p2) - 1) / p.p2);
+    return d > d_cap ? phi : phi + penalty_acceleration(d_cap, p) * (d_cap - d);
+}
+
 // The largest stable step for the penalty spring (omega dt = 0.5).
 inline double penalty_time_step(const PenaltyParams& p) {
     return 0.5 * p.range / std::sqrt(p.strength * (p.p1 - p.p2));
@@ -60,6 +75,18 @@ inline double penalty_time_step(const PenaltyParams& p) {
 
 // The 2-D cubic spline (Monaghan 1992) with smoothing length s, normalised over the plane;
 // support 2 s.
+inline double tangential_weight_density(double t, double s);
+
+// d/dt of tangential_weight_density.
+inline double tangential_weight_slope(double t, double s) {
+    const double q = t / s;
+    if (q >= 2) return 0;
+    const double sigma = 10.0 / (7.0 * std::numbers::pi * s * s * s);
+    if (q < 1) return sigma * (-3 * q + 2.25 * q * q);
+    const double u = 2 - q;
+    return -sigma * 0.75 * u * u;
+}
+
 inline double tangential_weight_density(double t, double s) {
     const double q = t / s;
     if (q >= 2) return 0;

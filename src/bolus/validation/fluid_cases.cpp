@@ -385,7 +385,8 @@ CaseResult validate_open_wall_impact(CaseSize size) {
     water.region = box_region({-0.04, -0.04, 0.01}, {0.04, 0.04, 0.06});
     s.fluids.push_back(water);
     // The top face of a box: a plate facing +z, open on every other side.
-    s.walls.push_back(box_wall("plate", {-0.2, -0.2, -0.01}, {0.2, 0.2, 0}, {"-x", "+x", "-y", "+y", "-z"}));
+    s.walls.push_back(
+        box_wall("plate", {-0.2, -0.2, -0.01}, {0.2, 0.2, 0}, {"-x", "+x", "-y", "+y", "-z"}));
     Simulation sim(s);
     int worst = 0;
     const double duration = 0.04;  // the block lands after 2.5 ms and spreads 0.15 m
@@ -396,10 +397,13 @@ CaseResult validate_open_wall_impact(CaseSize size) {
             if (x.z < -0.25 * dx && std::abs(x.x) < 0.2 && std::abs(x.y) < 0.2) ++through;
         worst = std::max(worst, through);
     }
-    return {"open-plate", "particles through an open plate hit at 4 m/s", static_cast<double>(worst), 0,
+    return {"open-plate",
+            "particles through an open plate hit at 4 m/s",
+            static_cast<double>(worst),
+            0,
             "particles",
-            fmt::format("{} particles, {} steps, final max speed {:.2f} m/s", sim.particles().size(),
-                        sim.step_count(), sim.max_speed())};
+            fmt::format("{} particles, {} steps, final max speed {:.2f} m/s",
+                        sim.particles().size(), sim.step_count(), sim.max_speed())};
 }
 
 CaseResult validate_mass_conservation(CaseSize size) {
