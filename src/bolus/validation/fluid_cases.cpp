@@ -446,7 +446,8 @@ std::vector<CaseResult> run_validation(const std::string& group, bool full,
         std::vector<CaseResult> results = validate_hydrostatic(size);
         for (auto&& r :
              {validate_dam_break(size, shared_validation_dir()), validate_poiseuille(size),
-              validate_couette(size), validate_paddle_leak(size), validate_mass_conservation(size)})
+              validate_couette(size), validate_paddle_leak(size), validate_open_wall_impact(size),
+              validate_mass_conservation(size)})
             results.push_back(r);
         return results;
     }
