@@ -116,7 +116,10 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                     const double gap2 = norm2(si.x - c);
                     const bool over_face = gap2 - d * d <= 1e-6 * s.penalty.range * s.penalty.range;
                     const double distance = over_face ? d : std::sqrt(gap2);
-                    a_wall = (penalty_acceleration(distance, s.penalty) * weight) * nk;
+                    // The push is along the gradient of that distance: the normal over the
+                    // face, away from the nearest edge or corner beside it.
+                    const Vec3 away = over_face ? nk : (si.x - c) / distance;
+                    a_wall = (penalty_acceleration(distance, s.penalty) * weight) * away;
                     // The tangential part of the potential's gradient (wall_penalty.hpp).
                     if (t > 1e-12 * dx) {
                         const Vec3 t_hat = (r - d * nk) / t;
