@@ -43,9 +43,10 @@ TEST(Runner, EveryBuiltinSceneRunsAFewSteps) {
         EXPECT_TRUE(fs::exists(options.out_dir / "run.pvd")) << name;
         EXPECT_TRUE(fs::exists(options.out_dir / "frames" / "particles_000000.vtu")) << name;
         EXPECT_TRUE(fs::exists(options.out_dir / "probes.csv")) << name;
-        EXPECT_NE(read(options.out_dir / "summary.json").find("\"status\": \"stopped\""),
-                  std::string::npos)
-            << name;
+        const std::string summary = read(options.out_dir / "summary.json");
+        EXPECT_NE(summary.find("\"status\": \"stopped\""), std::string::npos) << name;
+        // The resolved scene lists defaults the file left out, e.g. the penalty exponents.
+        EXPECT_NE(summary.find("\"p1\": 12"), std::string::npos) << name;
         fs::remove_all(options.out_dir);
     }
 }

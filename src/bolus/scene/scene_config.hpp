@@ -85,7 +85,8 @@ struct WallConfig {
 struct SceneConfig {
     std::string name;
     std::string description;
-    std::string source_file;  // the scene file, or "builtin:<name>"
+    std::string source_file;    // the scene file, or "builtin:<name>"
+    std::string resolved_json;  // the validated scene, every default filled in, as JSON
 
     // [simulation]
     double end_time = 1;            // s

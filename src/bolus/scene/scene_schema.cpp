@@ -719,6 +719,9 @@ SceneConfig load_scene_text(std::string_view text, const std::string& source_nam
     SceneConfig config = Converter(base_dir, errors).scene(s::Reader(root, spec, "", file_start));
     errors.throw_if_any();
     config.source_file = source_name;
+    std::ostringstream resolved;  // every key, defaults filled in, as JSON for summary.json
+    resolved << toml::json_formatter{root};
+    config.resolved_json = resolved.str();
     return config;
 }
 

@@ -230,7 +230,10 @@ class Session {
              {{"name", scene_.name},
               {"source", source_.name},
               {"overrides", source_.overrides},
-              {"text", source_.text}}},
+              {"text", source_.text},
+              {"resolved", scene_.resolved_json.empty()
+                               ? nlohmann::json()
+                               : nlohmann::json::parse(scene_.resolved_json)}}},
             {"resumed_from", resumed_from_.string()},
             {"particles", r.particles},
             {"particle_bodies", bodies},
