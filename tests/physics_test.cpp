@@ -41,6 +41,21 @@ TEST(WallPenalty, ShapeAndRange) {
     EXPECT_EQ(penalty_acceleration(-0.006, p), 0.0);  // beyond r0 / 2 behind: another side
 }
 
+TEST(WallPenalty, PotentialIsTheIntegralOfTheForce) {
+    // -dPhi/dd = R everywhere in range (the cap included), by central differences, and the
+    // combined evaluation agrees with the separate ones.
+    const PenaltyParams p{2.0, 0.01, 12, 4};
+    for (double d = -0.0045; d < 0.0099; d += 0.00031) {
+        const double e = 1e-7;
+        const double dphi = (penalty_potential(d + e, p) - penalty_potential(d - e, p)) / (2 * e);
+        EXPECT_NEAR(-dphi, penalty_acceleration(d, p), 1e-5 * penalty_acceleration(0.0075, p)) << d;
+        const PenaltyValue v = penalty_value(d, p);
+        EXPECT_NEAR(v.acceleration, penalty_acceleration(d, p), 1e-9 * std::abs(v.acceleration));
+        EXPECT_NEAR(v.potential, penalty_potential(d, p), 1e-9 * std::abs(v.potential) + 1e-15);
+    }
+    EXPECT_EQ(int_pow(1.5, 12), std::pow(1.5, 12));
+}
+
 TEST(WallPenalty, TangentialWeightSumsToOneOverAPlane) {
     // Samples on a square grid of spacing ds, each standing for ds^2: the weights sum to ~1.
     for (double ds : {0.3, 0.5, 0.8}) {

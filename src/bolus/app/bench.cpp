@@ -76,7 +76,9 @@ int run_benchmark(const std::string& name, const BenchOptions& options) {
     fmt::print("seconds {:.3f}\n", seconds);
     fmt::print("particle-steps/s {:.4g}\n", n * options.steps / seconds);
     fmt::print("neighbour rebuilds {}\n", sim.neighbour_rebuilds() - rebuilds0);
-    fmt::print("pairs per particle {:.1f}\n", static_cast<double>(sim.pair_count()) / n);
+    fmt::print("pairs per particle {:.1f} (half lists), wall pairs per particle {:.1f}\n",
+               static_cast<double>(sim.pair_count()) / n,
+               static_cast<double>(sim.wall_pair_count()) / n);
     fmt::print("bytes/particle {}\n", sim.bytes_per_particle());
     fmt::print("peak RSS/particle {:.0f} bytes\n", peak_rss_kib() * 1024.0 / n);
     fmt::print("setup seconds {:.2f}\n", setup);

@@ -93,6 +93,10 @@ class NeighbourLists {
         return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
     }
     std::span<const std::uint32_t> indices() const { return indices_; }
+    // Replaces every listed index j by map[j] (renumbering the listed set).
+    void remap(std::span<const std::uint32_t> map) {
+        for (std::uint32_t& j : indices_) j = map[j];
+    }
     std::size_t pair_count() const { return indices_.size(); }
     std::size_t bytes() const {
         return indices_.capacity() * sizeof(std::uint32_t) +

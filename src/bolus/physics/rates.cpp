@@ -25,6 +25,7 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
     const double xi = K::cleary_xi;
     const double dx = s.spacing;
     const double diffusion = s.density_diffusion * s.h * s.sound_speed;
+    const double tangential_reach2 = 4 * dx * dx;  // the tangential weight's support, squared
     const std::size_t n = p.position.size();
     const int threads = omp_get_max_threads();
 
@@ -95,6 +96,14 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
             // Walls: penalty for the pressure term, eq. 2's viscous term with the wall's velocity.
             const double rho0_i = p.rest_density[i];
             const double wall_viscosity = 2 * si.mu;  // 4 mu mu / (mu + mu)
+            std::uint32_t body = UINT32_MAX;
+            Vec3 body_force{}, body_torque{};
+            auto flush_reaction = [&] {
+                if (body == UINT32_MAX) return;
+                acc.force[body] += body_force;
+                acc.torque[body] += body_torque;
+                body_force = body_torque = Vec3{};
+            };
             for (const std::uint32_t k : wall_pairs.of(i)) {
                 const Vec3 r =
                     Periodic ? s.box.separation(si.x, w.position[k]) : si.x - w.position[k];
@@ -103,29 +112,39 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                 const Vec3 nk = w.normal[k];
                 const double d = dot(r, nk);
                 Vec3 a_wall{};
-                const double t = std::sqrt(std::max(r2 - d * d, 0.0));
-                const double weight = w.area[k] * tangential_weight_density(t, dx);
-                if (weight > 0 && d < s.penalty.range && d > -0.5 * s.penalty.range) {
+                const double t2 = std::max(r2 - d * d, 0.0);
+                // Only the first layer is in the penalty's range: test that before any root.
+                if (d < s.penalty.range && d > -0.5 * s.penalty.range && t2 < tangential_reach2) {
+                    const double t = std::sqrt(t2);
+                    const double weight = w.area[k] * tangential_weight_density(t, dx);
                     // The distance to the sample's own triangle, not to its plane: beside a
                     // convex edge (fluid going round a tooth or a paddle) the plane passes
                     // through the particle but the face is a distance away.
-                    const std::uint32_t b = w.body[k];
-                    const auto& tri = w.triangles[b][w.triangle[k]];
-                    const auto& v = w.vertices[b];
-                    const Vec3 c = closest_point_on_triangle(si.x, v[tri[0]], v[tri[1]], v[tri[2]]);
-                    const double gap2 = norm2(si.x - c);
-                    const bool over_face = gap2 - d * d <= 1e-6 * s.penalty.range * s.penalty.range;
-                    const double distance = over_face ? d : std::sqrt(gap2);
-                    // The push is along the gradient of that distance: the normal over the
-                    // face, away from the nearest edge or corner beside it.
-                    const Vec3 away = over_face ? nk : (si.x - c) / distance;
-                    a_wall = (penalty_acceleration(distance, s.penalty) * weight) * away;
+                    // Within the sample's edge clearance the particle is over the triangle
+                    // and the closest point need not be found.
+                    double distance = d;
+                    Vec3 away = nk;
+                    if (t >= w.edge_clearance[k]) {
+                        const std::uint32_t b = w.body[k];
+                        const auto& tri = w.triangles[b][w.triangle[k]];
+                        const auto& v = w.vertices[b];
+                        const Vec3 c =
+                            closest_point_on_triangle(si.x, v[tri[0]], v[tri[1]], v[tri[2]]);
+                        const double gap2 = norm2(si.x - c);
+                        if (gap2 - d * d > 1e-6 * s.penalty.range * s.penalty.range) {
+                            // Beside the face: the push is along the gradient of the distance,
+                            // away from the nearest edge or corner.
+                            distance = std::sqrt(gap2);
+                            away = (si.x - c) / distance;
+                        }
+                    }
+                    const PenaltyValue pv = penalty_value(distance, s.penalty);
+                    a_wall = (pv.acceleration * weight) * away;
                     // The tangential part of the potential's gradient (wall_penalty.hpp).
                     if (t > 1e-12 * dx) {
                         const Vec3 t_hat = (r - d * nk) / t;
-                        a_wall -= (penalty_potential(distance, s.penalty) * w.area[k] *
-                                   tangential_weight_slope(t, dx)) *
-                                  t_hat;
+                        a_wall -=
+                            (pv.potential * w.area[k] * tangential_weight_slope(t, dx)) * t_hat;
                     }
                 }
                 if (wall_viscosity > 0) {
@@ -137,11 +156,19 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                               r;
                 }
                 a_i += a_wall;
-                const Vec3 reaction = -si.m * a_wall;
+                // The reaction on the wall body, summed here and added to the thread's totals
+                // once per body and particle: a write per pair would bounce the totals' cache
+                // line between the threads.
                 const std::uint32_t b = w.body[k];
-                acc.force[b] += reaction;
-                acc.torque[b] += cross(w.position[k] - w.torque_points[b], reaction);
+                if (b != body) {
+                    flush_reaction();
+                    body = b;
+                }
+                const Vec3 reaction = -si.m * a_wall;
+                body_force += reaction;
+                body_torque += cross(w.position[k] - w.torque_points[b], reaction);
             }
+            flush_reaction();
             a[i] += a_i;
             drho[i] += drho_i;
             if constexpr (Xsph) acc.drift[i] += drift_i;

@@ -28,7 +28,7 @@ struct ParticleView {
 
 struct WallView {
     std::span<const Vec3> position, velocity, normal;
-    std::span<const double> area;
+    std::span<const double> area, edge_clearance;
     std::span<const std::uint32_t> body, triangle;
     // Per body: current vertices and triangles (the penalty measures distance to the triangle).
     std::vector<std::span<const Vec3>> vertices;

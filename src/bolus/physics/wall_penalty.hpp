@@ -42,11 +42,22 @@ struct PenaltyParams {
     int p1 = 12, p2 = 4;
 };
 
+// x^n for n >= 0 by repeated squaring (12 takes 5 multiplies, not 12).
 inline double int_pow(double x, int n) {
     double r = 1;
-    for (int i = 0; i < n; ++i) r *= x;
+    while (n > 0) {
+        if (n & 1) r *= x;
+        x *= x;
+        n >>= 1;
+    }
     return r;
 }
+
+// R(d) and Phi(d) together, sharing the powers (the form the pair loop uses).
+struct PenaltyValue {
+    double acceleration;  // R(d), m/s^2
+    double potential;     // Phi(d), m^2/s^2
+};
 
 // R(d) of the header, m/s^2; zero at and beyond r0.
 inline double penalty_acceleration(double d, const PenaltyParams& p) {
@@ -66,6 +77,17 @@ inline double penalty_potential(double d, const PenaltyParams& p) {
     const double phi =
         p.strength * ((int_pow(ratio, p.p1) - 1) / p.p1 - (int_pow(ratio, p.p2) - 1) / p.p2);
     return d > d_cap ? phi : phi + penalty_acceleration(d_cap, p) * (d_cap - d);
+}
+
+inline PenaltyValue penalty_value(double d, const PenaltyParams& p) {
+    if (d >= p.range || d <= -0.5 * p.range) return {0, 0};
+    const double d_cap = 0.75 * p.range;
+    const double d_eff = d > d_cap ? d : d_cap;
+    const double ratio = p.range / d_eff;
+    const double x1 = int_pow(ratio, p.p1), x2 = int_pow(ratio, p.p2);
+    const double R = p.strength / d_eff * (x1 - x2);
+    const double phi = p.strength * ((x1 - 1) / p.p1 - (x2 - 1) / p.p2);
+    return {R, d > d_cap ? phi : phi + R * (d_cap - d)};
 }
 
 // The largest stable step for the penalty spring (omega dt = 0.5).

@@ -292,14 +292,49 @@ void Simulation::rebuild_lists() {
     }
     wall_grid_.build(near_positions, radius, box_);
     wall_pairs_.build_cross(xs, near_positions, near_ids, wall_grid_, radius, box_);
-    std::vector<char> used(ws.size(), 0);
-    for (std::uint32_t k : wall_pairs_.indices()) used[k] = 1;
+    // The samples some particle lists, numbered in the order the (sorted) particles first
+    // meet them: the pair pass then reads them from small packed arrays, close together.
+    std::vector<std::uint32_t> local(ws.size(), UINT32_MAX);
     active_samples_.clear();
-    for (std::uint32_t k = 0; k < ws.size(); ++k)
-        if (used[k]) active_samples_.push_back(k);
+    for (std::uint32_t k : wall_pairs_.indices())
+        if (local[k] == UINT32_MAX) {
+            local[k] = static_cast<std::uint32_t>(active_samples_.size());
+            active_samples_.push_back(k);
+        }
+    wall_pairs_.remap(local);
     walls_.mark_built();
     rebuild_requested_ = false;
     ++rebuilds_;
+}
+
+void Simulation::pack_active_samples() {
+    const WallSamples& ws = walls_.samples();
+    PackedSamples& p = packed_;
+    const std::size_t a = active_samples_.size();
+    p.position.resize(a);
+    p.velocity.resize(a);
+    p.normal.resize(a);
+    p.area.resize(a);
+    p.edge_clearance.resize(a);
+    p.body.resize(a);
+    p.triangle.resize(a);
+    parallel_for(a, [&](std::size_t l) {
+        const std::uint32_t k = active_samples_[l];
+        p.position[l] = ws.position[k];
+        p.velocity[l] = ws.velocity[k];
+        p.normal[l] = ws.normal[k];
+        p.area[l] = ws.area[k];
+        p.edge_clearance[l] = ws.edge_clearance[k];
+        p.body[l] = ws.body[k];
+        p.triangle[l] = ws.triangle[k];
+    });
+    wall_view_.position = p.position;
+    wall_view_.velocity = p.velocity;
+    wall_view_.normal = p.normal;
+    wall_view_.area = p.area;
+    wall_view_.edge_clearance = p.edge_clearance;
+    wall_view_.body = p.body;
+    wall_view_.triangle = p.triangle;
 }
 
 void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
@@ -308,13 +343,7 @@ void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
     half_pressure_.resize(n);
     compute_pressure(store_, f_, bodies_, rho, half_pressure_);
     const std::span<const double> pressure = half_pressure_;
-    const WallSamples& ws = walls_.samples();
-    wall_view_.position = ws.position;
-    wall_view_.velocity = ws.velocity;
-    wall_view_.normal = ws.normal;
-    wall_view_.area = ws.area;
-    wall_view_.body = ws.body;
-    wall_view_.triangle = ws.triangle;
+    pack_active_samples();
     const ParticleView view{
         x, v, rho, pressure, store_[f_.mass], store_[f_.viscosity], store_[f_.rest_density]};
     rates_.acceleration = store_[f_.acceleration];

@@ -64,6 +64,7 @@ class Simulation {
     double total_mass() const;
     std::size_t neighbour_rebuilds() const { return rebuilds_; }
     std::size_t pair_count() const { return pairs_.pair_count(); }
+    std::size_t wall_pair_count() const { return wall_pairs_.pair_count(); }
     std::size_t bytes_per_particle() const;
 
     // State that, with the checkpointed fields, continues the run bitwise.
@@ -109,6 +110,14 @@ class Simulation {
     // Half-step state and scratch, not fields: they live within one step.
     std::vector<Vec3> half_position_, half_velocity_, xsph_drift_;
     std::vector<double> half_density_, half_pressure_;
+    // The active wall samples' state, in wall-list numbering (see rebuild_lists).
+    struct PackedSamples {
+        std::vector<Vec3> position, velocity, normal;
+        std::vector<double> area, edge_clearance;
+        std::vector<std::uint32_t> body, triangle;
+    };
+    void pack_active_samples();
+    PackedSamples packed_;
     WallView wall_view_;
     Rates rates_;
     RateWorkspace workspace_;

@@ -25,6 +25,7 @@ void Walls::add(WallBody body, double spacing) {
                                 per_triangle[s.triangle]);
     }
     const std::size_t n = samples_.body.size();
+    samples_.edge_clearance.resize(n);
     samples_.position.resize(n);
     samples_.velocity.resize(n);
     samples_.normal.resize(n);
@@ -52,8 +53,15 @@ void Walls::update_sample(std::size_t s) {
     samples_.position[s] = b0 * x0 + b1 * x1 + b2 * x2;
     samples_.velocity[s] = b0 * body.vertex_velocity[tri[0]] + b1 * body.vertex_velocity[tri[1]] +
                            b2 * body.vertex_velocity[tri[2]];
-    const Vec3 n = normalized(cross(x1 - x0, x2 - x0));
+    const Vec3 area2 = cross(x1 - x0, x2 - x0);  // twice the area, along the normal
+    const Vec3 n = normalized(area2);
     samples_.normal[s] = body.flip_normals ? -n : n;
+    // Distance to an edge's line = twice the sub-triangle's area / the edge's length.
+    const double twice_area = norm(area2);
+    const double e0 = norm(x2 - x1), e1 = norm(x0 - x2), e2 = norm(x1 - x0);
+    samples_.edge_clearance[s] =
+        std::min({e0 > 0 ? b0 * twice_area / e0 : 0.0, e1 > 0 ? b1 * twice_area / e1 : 0.0,
+                  e2 > 0 ? b2 * twice_area / e2 : 0.0});
 }
 
 void Walls::update_samples(std::span<const std::uint32_t> samples) {

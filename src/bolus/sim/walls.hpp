@@ -40,6 +40,9 @@ struct WallBody {
 struct WallSamples {
     std::vector<std::uint32_t> body, triangle;
     std::vector<double> b1, b2, area;
+    // In-plane distance from the sample to its triangle's nearest edge: a particle whose
+    // tangential offset from the sample is smaller lies over the triangle.
+    std::vector<double> edge_clearance;
     std::vector<Vec3> position, velocity, normal;
 
     std::size_t size() const { return body.size(); }
