@@ -68,6 +68,21 @@ TEST(WallPenalty, TangentialWeightSumsToOneOverAPlane) {
     }
 }
 
+TEST(WallPenalty, TangentialKernelMatchesTheFunctions) {
+    const TangentialKernel k(0.7);
+    for (double t = 0; t < 1.5; t += 0.037) {
+        EXPECT_NEAR(k.at(t).first, tangential_weight_density(t, 0.7), 1e-12);
+        EXPECT_NEAR(k.at(t).second, tangential_weight_slope(t, 0.7), 1e-12);
+        const double e = 1e-6;
+        if (t > e && std::abs(t - 0.7) > e)
+            EXPECT_NEAR(
+                k.at(t).second,
+                (tangential_weight_density(t + e, 0.7) - tangential_weight_density(t - e, 0.7)) /
+                    (2 * e),
+                1e-6);
+    }
+}
+
 TEST(TimeStep, ViscousLimitOfEq5) {
     // Inviscid: 0.5 h / c; very viscous: 0.5 h / (2 xi mu / (h rho)).
     EXPECT_DOUBLE_EQ(viscous_courant_step(0.01, 10, 4.963, 0, 1000, 0.5), 0.5 * 0.01 / 10);

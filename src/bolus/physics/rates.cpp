@@ -26,6 +26,7 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
     const double dx = s.spacing;
     const double diffusion = s.density_diffusion * s.h * s.sound_speed;
     const double tangential_reach2 = 4 * dx * dx;  // the tangential weight's support, squared
+    const TangentialKernel tangential(dx);
     const std::size_t n = p.position.size();
     const int threads = omp_get_max_threads();
 
@@ -116,7 +117,8 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                 // Only the first layer is in the penalty's range: test that before any root.
                 if (d < s.penalty.range && d > -0.5 * s.penalty.range && t2 < tangential_reach2) {
                     const double t = std::sqrt(t2);
-                    const double weight = w.area[k] * tangential_weight_density(t, dx);
+                    const auto [w2, w2_slope] = tangential.at(t);
+                    const double weight = w.area[k] * w2;
                     // The distance to the sample's own triangle, not to its plane: beside a
                     // convex edge (fluid going round a tooth or a paddle) the plane passes
                     // through the particle but the face is a distance away.
@@ -143,8 +145,7 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                     // The tangential part of the potential's gradient (wall_penalty.hpp).
                     if (t > 1e-12 * dx) {
                         const Vec3 t_hat = (r - d * nk) / t;
-                        a_wall -=
-                            (pv.potential * w.area[k] * tangential_weight_slope(t, dx)) * t_hat;
+                        a_wall -= (pv.potential * w.area[k] * w2_slope) * t_hat;
                     }
                 }
                 if (wall_viscosity > 0) {

@@ -33,6 +33,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace bolus {
 
@@ -83,12 +84,31 @@ inline PenaltyValue penalty_value(double d, const PenaltyParams& p) {
     if (d >= p.range || d <= -0.5 * p.range) return {0, 0};
     const double d_cap = 0.75 * p.range;
     const double d_eff = d > d_cap ? d : d_cap;
-    const double ratio = p.range / d_eff;
+    const double inv_d = 1 / d_eff;  // the one division
+    const double ratio = p.range * inv_d;
     const double x1 = int_pow(ratio, p.p1), x2 = int_pow(ratio, p.p2);
-    const double R = p.strength / d_eff * (x1 - x2);
-    const double phi = p.strength * ((x1 - 1) / p.p1 - (x2 - 1) / p.p2);
+    const double R = p.strength * inv_d * (x1 - x2);
+    const double phi = p.strength * ((x1 - 1) * (1.0 / p.p1) - (x2 - 1) * (1.0 / p.p2));
     return {R, d > d_cap ? phi : phi + R * (d_cap - d)};
 }
+
+// The tangential weight and its slope together, for a smoothing length whose reciprocal and
+// normalisation are worked out once (the form the pair loop uses; see the two functions below).
+struct TangentialKernel {
+    double inv_s, sigma;  // 1 / s, 10 / (7 pi s^2)
+    explicit TangentialKernel(double s)
+        : inv_s(1 / s), sigma(10.0 / (7.0 * std::numbers::pi * s * s)) {}
+    // {W2(t), dW2/dt}
+    std::pair<double, double> at(double t) const {
+        const double q = t * inv_s;
+        if (q >= 2) return {0, 0};
+        if (q < 1)
+            return {sigma * (1 - 1.5 * q * q + 0.75 * q * q * q),
+                    sigma * inv_s * (-3 * q + 2.25 * q * q)};
+        const double u = 2 - q;
+        return {sigma * 0.25 * u * u * u, -sigma * inv_s * 0.75 * u * u};
+    }
+};
 
 // The largest stable step for the penalty spring (omega dt = 0.5).
 inline double penalty_time_step(const PenaltyParams& p) {
