@@ -295,7 +295,9 @@ CaseResult validate_poiseuille(CaseSize size) {
 
 CaseResult validate_couette(CaseSize size) {
     const double L = 0.02, rho = 1000, mu = 1.0, nu = mu / rho, V = 0.01;
-    const int layers = size == CaseSize::quick ? 32 : 64;
+    // The first layer's slip at the sliding wall shrinks with the spacing: 3.0-3.8 % of V at 16
+    // and 32 layers, 1.2 % at 64.
+    const int layers = size == CaseSize::quick ? 64 : 128;
     const double t_end = 6 * L * L / (std::numbers::pi * std::numbers::pi * nu);
     const auto r = run_channel(
         L, layers, mu, {0, 0, 0}, V, V, t_end, [&](double z) { return V * z / L; }, V);
