@@ -16,6 +16,16 @@ struct Flags {
     bool periodic, diffusion, xsph;
 };
 
+// Adds one particle's reaction on wall body `body` to the thread's totals: the torque about
+// the body's torque point p is sum (x_k - p) x F_k = moment - p x force. Values, not
+// references, so the caller's sums stay in registers.
+inline void add_reaction(RateWorkspace::Accumulator& acc, std::uint32_t body, Vec3 force,
+                         Vec3 moment, const std::vector<Vec3>& torque_points) {
+    if (body == UINT32_MAX) return;
+    acc.force[body] += force;
+    acc.torque[body] += moment - cross(torque_points[body], force);
+}
+
 template <SmoothingKernel K, bool Periodic, bool Diffusion, bool Xsph>
 void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs, const WallView& w,
               const NeighbourLists& wall_pairs, const RateSettings& s, Rates& out,
@@ -97,14 +107,10 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
             // Walls: penalty for the pressure term, eq. 2's viscous term with the wall's velocity.
             const double rho0_i = p.rest_density[i];
             const double wall_viscosity = 2 * si.mu;  // 4 mu mu / (mu + mu)
+            // This particle's reaction on the current wall body: the force and its moment
+            // about the origin, sum x_k x F_k (moved to the body's torque point when added).
             std::uint32_t body = UINT32_MAX;
-            Vec3 body_force{}, body_torque{};
-            auto flush_reaction = [&] {
-                if (body == UINT32_MAX) return;
-                acc.force[body] += body_force;
-                acc.torque[body] += body_torque;
-                body_force = body_torque = Vec3{};
-            };
+            Vec3 body_force{}, body_moment{};
             for (const std::uint32_t k : wall_pairs.of(i)) {
                 const Vec3 r =
                     Periodic ? s.box.separation(si.x, w.position[k]) : si.x - w.position[k];
@@ -162,14 +168,15 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                 // line between the threads.
                 const std::uint32_t b = w.body[k];
                 if (b != body) {
-                    flush_reaction();
+                    add_reaction(acc, body, body_force, body_moment, w.torque_points);
                     body = b;
+                    body_force = body_moment = Vec3{};
                 }
                 const Vec3 reaction = -si.m * a_wall;
                 body_force += reaction;
-                body_torque += cross(w.position[k] - w.torque_points[b], reaction);
+                body_moment += cross(w.position[k], reaction);
             }
-            flush_reaction();
+            add_reaction(acc, body, body_force, body_moment, w.torque_points);
             a[i] += a_i;
             drho[i] += drho_i;
             if constexpr (Xsph) acc.drift[i] += drift_i;

@@ -86,7 +86,15 @@ inline PenaltyValue penalty_value(double d, const PenaltyParams& p) {
     const double d_eff = d > d_cap ? d : d_cap;
     const double inv_d = 1 / d_eff;  // the one division
     const double ratio = p.range * inv_d;
-    const double x1 = int_pow(ratio, p.p1), x2 = int_pow(ratio, p.p2);
+    double x1, x2;
+    if (p.p1 == 12 && p.p2 == 4) {  // Monaghan's pair, the default: no loops, no branches
+        const double r2 = ratio * ratio;
+        x2 = r2 * r2;
+        x1 = x2 * x2 * x2;
+    } else {
+        x1 = int_pow(ratio, p.p1);
+        x2 = int_pow(ratio, p.p2);
+    }
     const double R = p.strength * inv_d * (x1 - x2);
     const double phi = p.strength * ((x1 - 1) * (1.0 / p.p1) - (x2 - 1) * (1.0 / p.p2));
     return {R, d > d_cap ? phi : phi + R * (d_cap - d)};
