@@ -2,6 +2,8 @@
 // fields left alone, and an InputError naming the file for every kind of bad checkpoint.
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <bit>
 #include <cstring>
 #include <filesystem>
@@ -18,18 +20,9 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("bolus_output_ckp_" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
+    return test_files::fresh_dir("output_ckp_" + name);
 }
-
-std::string read_file(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using test_files::read_file;
 
 void write_raw(const fs::path& p, const std::string& bytes) {
     std::ofstream(p, std::ios::binary) << bytes;

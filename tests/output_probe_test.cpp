@@ -1,6 +1,8 @@
 // Probe tables (CSV header and full-precision rows, resume truncation) and the JSON summary.
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -19,18 +21,9 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("bolus_output_probe_" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
+    return test_files::fresh_dir("output_probe_" + name);
 }
-
-std::string read_file(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using test_files::read_file;
 
 }  // namespace
 

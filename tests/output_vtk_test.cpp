@@ -2,6 +2,8 @@
 // has the right byte counts, and the bytes read back bit-exactly.
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -20,18 +22,9 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("bolus_output_vtk_" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
+    return test_files::fresh_dir("output_vtk_" + name);
 }
-
-std::string read_file(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using test_files::read_file;
 
 struct ParsedArray {
     std::map<std::string, std::string> attributes;

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "bolus/physics/fluid_pair.hpp"
 #include "bolus/physics/rates.hpp"
@@ -74,12 +76,11 @@ TEST(WallPenalty, TangentialKernelMatchesTheFunctions) {
         EXPECT_NEAR(k.at(t).first, tangential_weight_density(t, 0.7), 1e-12);
         EXPECT_NEAR(k.at(t).second, tangential_weight_slope(t, 0.7), 1e-12);
         const double e = 1e-6;
-        if (t > e && std::abs(t - 0.7) > e)
-            EXPECT_NEAR(
-                k.at(t).second,
-                (tangential_weight_density(t + e, 0.7) - tangential_weight_density(t - e, 0.7)) /
-                    (2 * e),
-                1e-6);
+        if (t <= e || std::abs(t - 0.7) <= e) continue;
+        const double fd =
+            (tangential_weight_density(t + e, 0.7) - tangential_weight_density(t - e, 0.7)) /
+            (2 * e);
+        EXPECT_NEAR(k.at(t).second, fd, 1e-6);
     }
 }
 
@@ -117,6 +118,38 @@ Cloud random_cloud(std::size_t n, unsigned seed) {
     return c;
 }
 
+// A cubic lattice of 8 x 8 x 8 particles 0.01 m apart, at rest, rho 1000, no pressure.
+Cloud lattice_cloud() {
+    Cloud c = random_cloud(512, 8);
+    for (std::size_t i = 0; i < c.x.size(); ++i) {
+        c.x[i] = Vec3{double(i / 64), double((i / 8) % 8), double(i % 8)} * 0.01;
+        c.v[i] = {0, 0, 0};
+        c.p[i] = 0;
+        c.rho[i] = 1000;
+        c.m[i] = 1e-3;
+    }
+    return c;
+}
+constexpr std::size_t lattice_centre = 3 * 64 + 3 * 8 + 3;
+
+// The rates of a cloud with no walls: {acceleration, density rate}.
+std::pair<std::vector<Vec3>, std::vector<double>> rates_without_walls(const Cloud& c,
+                                                                      const RateSettings& s) {
+    const PeriodicBox box;
+    CellGrid grid, empty_grid;
+    grid.build(c.x, 2 * s.h, box);
+    empty_grid.build({}, 1.0, box);
+    NeighbourLists pairs, wall_pairs;
+    pairs.build(c.x, grid, 2 * s.h, box, true);
+    wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * s.h, box);
+    std::vector<Vec3> a(c.x.size());
+    std::vector<double> drho(c.x.size());
+    Rates r{a, drho, {}, {}, {}};
+    RateWorkspace work;
+    evaluate_rates({c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0}, pairs, WallView{}, wall_pairs, s, r,
+                   work);
+    return {a, drho};
+}
 }  // namespace
 
 TEST(Rates, ParticlePairsConserveMomentum) {
@@ -158,69 +191,34 @@ TEST(Rates, ParticlePairsConserveMomentum) {
 TEST(Rates, UniformMotionHasNoViscousForceOrCompression) {
     // A lattice moving as a rigid translation at uniform pressure: no density change, and the
     // interior feels no force (the pressure sum over a full symmetric shell cancels).
-    Cloud c = random_cloud(512, 8);
+    Cloud c = lattice_cloud();
     for (std::size_t i = 0; i < c.x.size(); ++i) {
-        c.x[i] = Vec3{double(i / 64), double((i / 8) % 8), double(i % 8)} * 0.01;
         c.v[i] = {0.3, -0.2, 0.1};
         c.p[i] = 500;
-        c.rho[i] = 1000;
-        c.m[i] = 1e-3;
     }
-    const PeriodicBox box;
-    CellGrid grid, empty_grid;
     RateSettings s;
     s.h = 0.013;
     s.spacing = 0.01;
     s.gravity = {0, 0, -9.81};
-    grid.build(c.x, 2 * s.h, box);
-    empty_grid.build({}, 1.0, box);
-    NeighbourLists pairs, wall_pairs;
-    pairs.build(c.x, grid, 2 * s.h, box, true);
-    wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * s.h, box);
-    std::vector<Vec3> a(c.x.size());
-    std::vector<double> drho(c.x.size());
-    Rates r{a, drho, {}, {}, {}};
-    RateWorkspace work;
-    evaluate_rates({c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0}, pairs, WallView{}, wall_pairs, s, r,
-                   work);
-    const std::size_t centre = 3 * 64 + 3 * 8 + 3;
-    EXPECT_NEAR(drho[centre], 0, 1e-9);
-    EXPECT_NEAR(a[centre].x, 0, 1e-9);
-    EXPECT_NEAR(a[centre].z, -9.81, 1e-9);
+    const auto [a, drho] = rates_without_walls(c, s);
+    EXPECT_NEAR(drho[lattice_centre], 0, 1e-9);
+    EXPECT_NEAR(a[lattice_centre].x, 0, 1e-9);
+    EXPECT_NEAR(a[lattice_centre].z, -9.81, 1e-9);
 }
 
 TEST(Rates, DensityDiffusionSmoothsADensityBump) {
     // One particle of a lattice at rest 1 % denser, pressures zero: with delta-SPH on, it loses
     // density and its neighbours gain it; the total sum m_a / rho_a d rho_a / dt is zero.
-    Cloud c = random_cloud(512, 9);
-    for (std::size_t i = 0; i < c.x.size(); ++i) {
-        c.x[i] = Vec3{double(i / 64), double((i / 8) % 8), double(i % 8)} * 0.01;
-        c.v[i] = {0, 0, 0};
-        c.p[i] = 0;
-        c.rho[i] = 1000;
-        c.m[i] = 1e-3;
-    }
-    const std::size_t centre = 3 * 64 + 3 * 8 + 3;
+    Cloud c = lattice_cloud();
+    const std::size_t centre = lattice_centre;
     c.rho[centre] = 1010;
-    const PeriodicBox box;
-    CellGrid grid, empty_grid;
     RateSettings s;
     s.h = 0.013;
     s.spacing = 0.01;
     s.sound_speed = 10;
     s.gravity = {0, 0, 0};
     s.density_diffusion = 0.1;
-    grid.build(c.x, 2 * s.h, box);
-    empty_grid.build({}, 1.0, box);
-    NeighbourLists pairs, wall_pairs;
-    pairs.build(c.x, grid, 2 * s.h, box, true);
-    wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * s.h, box);
-    std::vector<Vec3> a(c.x.size());
-    std::vector<double> drho(c.x.size());
-    Rates r{a, drho, {}, {}, {}};
-    RateWorkspace work;
-    evaluate_rates({c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0}, pairs, WallView{}, wall_pairs, s, r,
-                   work);
+    const auto [a, drho] = rates_without_walls(c, s);
     EXPECT_LT(drho[centre], 0);
     EXPECT_GT(drho[centre + 1], 0);
     EXPECT_GT(drho[centre + 64], 0);

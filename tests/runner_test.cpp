@@ -2,6 +2,8 @@
 // run stopped after a checkpoint and resumed ends bitwise identical to an uninterrupted one.
 #include <gtest/gtest.h>
 
+#include "test_files.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,16 +17,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using test_files::read_file;
 std::string read(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
+    return read_file(p);
 }
 
 fs::path fresh_dir(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("bolus_runner_test_" + name);
-    fs::remove_all(dir);
+    const fs::path dir = test_files::fresh_dir("runner_" + name);
+    fs::remove_all(dir);  // the runner creates it
     return dir;
 }
 

@@ -44,7 +44,9 @@ TEST(ValidationFluid, Couette) {
 TEST(ValidationFluid, PaddleDoesNotLeak) {
     expect_passes(validate_paddle_leak(CaseSize::quick));
 }
-TEST(ValidationFluid, OpenPlateHitFastDoesNotLeak) { expect_passes(validate_open_wall_impact(CaseSize::quick)); }
+TEST(ValidationFluid, OpenPlateHitFastDoesNotLeak) {
+    expect_passes(validate_open_wall_impact(CaseSize::quick));
+}
 TEST(ValidationFluid, MassConservedExactly) {
     expect_passes(validate_mass_conservation(CaseSize::quick));
 }
