@@ -14,6 +14,7 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(assimp REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 
@@ -28,7 +29,7 @@ target_compile_definitions(bolus_core PUBLIC
   BOLUS_VERSION="${PROJECT_VERSION}"
   BOLUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(bolus_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt CLI11::CLI11
-  nlohmann_json::nlohmann_json assimp::assimp PkgConfig::TOMLPP)
+  nlohmann_json::nlohmann_json assimp::assimp Eigen3::Eigen PkgConfig::TOMLPP)
 
 # Built-in scenes: scenes/*.toml compiled into bolus_core as a generated source (outside src/,
 # so the glob above never sees it), regenerated whenever a scene file changes.

@@ -18,7 +18,31 @@ struct Mat3 {
     constexpr double& operator()(int i, int j) { return m[i][j]; }
     constexpr double operator()(int i, int j) const { return m[i][j]; }
     constexpr bool operator==(const Mat3&) const = default;
+    constexpr Mat3& operator+=(const Mat3& b) {
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) m[i][j] += b.m[i][j];
+        return *this;
+    }
 };
+
+constexpr Mat3 operator+(const Mat3& a, const Mat3& b) {
+    Mat3 r;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) r(i, j) = a(i, j) + b(i, j);
+    return r;
+}
+constexpr Mat3 operator-(const Mat3& a, const Mat3& b) {
+    Mat3 r;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) r(i, j) = a(i, j) - b(i, j);
+    return r;
+}
+constexpr Mat3 operator*(double s, const Mat3& a) {
+    Mat3 r;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) r(i, j) = s * a(i, j);
+    return r;
+}
 
 constexpr Vec3 operator*(const Mat3& a, const Vec3& v) {
     return {a(0, 0) * v.x + a(0, 1) * v.y + a(0, 2) * v.z,

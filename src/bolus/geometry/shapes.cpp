@@ -51,6 +51,9 @@ void validate(const Cylinder& c) {
     require_axis(c.axis, "cylinder");
     require_positive(c.radius, "cylinder", "radius");
     require_positive(c.length, "cylinder", "length");
+    if (!(c.inner_radius >= 0 && c.inner_radius < c.radius))
+        throw InputError(fmt::format("cylinder: inner_radius must lie in [0, radius = {}), got {}",
+                                     c.radius, c.inner_radius));
 }
 void validate(const Ellipsoid& e) {
     require_finite(e.center, "ellipsoid", "center");
@@ -79,7 +82,9 @@ bool strictly_inside(const Cylinder& c, Vec3 p) {
     const Vec3 u = normalized(c.axis);
     const Vec3 q = p - c.center;
     const double along = dot(q, u);
-    return std::abs(along) < 0.5 * c.length && norm2(q - along * u) < c.radius * c.radius;
+    const double rho2 = norm2(q - along * u);
+    return std::abs(along) < 0.5 * c.length && rho2 < c.radius * c.radius &&
+           rho2 > c.inner_radius * c.inner_radius;
 }
 bool strictly_inside(const Ellipsoid& e, Vec3 p) {
     const Vec3 q = p - e.center;
@@ -136,7 +141,7 @@ double volume_of(const Sphere& s) {
     return 4.0 / 3.0 * pi * s.radius * s.radius * s.radius;
 }
 double volume_of(const Cylinder& c) {
-    return pi * c.radius * c.radius * c.length;
+    return pi * (c.radius * c.radius - c.inner_radius * c.inner_radius) * c.length;
 }
 double volume_of(const Ellipsoid& e) {
     return 4.0 / 3.0 * pi * e.radii.x * e.radii.y * e.radii.z;

@@ -2,7 +2,7 @@
 // them for walls and tests.
 // contains() is strict (a point on the surface is outside), so fills of two touching shapes
 // never share a particle.
-// Volumes: box (product of sides), sphere 4/3 pi r^3, cylinder pi r^2 L, ellipsoid
+// Volumes: box (product of sides), sphere 4/3 pi r^3, cylinder pi (r^2 - r_inner^2) L, ellipsoid
 // 4/3 pi a b c, torus 2 pi^2 R r^2 (Pappus).
 #pragma once
 
@@ -22,11 +22,13 @@ struct Sphere {
 };
 
 // A solid right circular cylinder; `center` is the middle of its axis, `axis` its direction
-// (any length, not zero), `length` the distance between the two caps.
+// (any length, not zero), `length` the distance between the two caps. With inner_radius > 0
+// it is a tube (a ring), hollow within inner_radius of the axis.
 struct Cylinder {
     Vec3 center;
     Vec3 axis{0, 0, 1};
     double radius = 0, length = 0;
+    double inner_radius = 0;
 };
 
 // Axis-aligned ellipsoid with semi-axes radii.x, radii.y, radii.z.

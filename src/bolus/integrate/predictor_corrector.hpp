@@ -65,4 +65,20 @@ inline void correct_full_step(const IntegratorState& s, double dt, std::span<con
     });
 }
 
+// The same scheme for a further state variable q (the solids' deviatoric stress): the
+// half-step value from the extrapolated rate, and the full step from the half-step rate.
+template <class T>
+void predict_half_step(std::span<const T> q, std::span<const T> rate,
+                       std::span<const T> previous_rate, std::span<T> half, double dt) {
+    const double h = 0.5 * dt;
+    parallel_for(q.size(), [&](std::size_t i) {
+        half[i] = q[i] + h * (1.5 * rate[i] - 0.5 * previous_rate[i]);
+    });
+}
+
+template <class T>
+void correct_full_step(std::span<T> q, std::span<const T> rate, double dt) {
+    parallel_for(q.size(), [&](std::size_t i) { q[i] = q[i] + dt * rate[i]; });
+}
+
 }  // namespace bolus

@@ -8,13 +8,63 @@
 #include "bolus/core/parallel.hpp"
 #include "bolus/geometry/closest_point.hpp"
 #include "bolus/physics/fluid_pair.hpp"
+#include "bolus/physics/solid/damage.hpp"
+#include "bolus/physics/solid/elastic.hpp"
 
 namespace bolus {
 namespace {
 
 struct Flags {
-    bool periodic, diffusion, xsph;
+    bool periodic, diffusion, xsph, solids;
 };
+
+// grad v M^{-1}: the velocity gradient made exact for linear fields (Randles & Libersky 1996;
+// Bonet & Lok 1999), M = sum_b V_b (x_b - x_a) (x) grad_a W_ab, which is I inside a full
+// kernel and falls short of it at a free surface. A particle with too few neighbours for an
+// invertible M (det below 0.05) keeps the plain sum.
+Mat3 corrected_gradient(const Mat3& g, const SymTensor3& M) {
+    const double c00 = M.yy * M.zz - M.yz * M.yz, c01 = M.xz * M.yz - M.xy * M.zz,
+                 c02 = M.xy * M.yz - M.xz * M.yy, c11 = M.xx * M.zz - M.xz * M.xz,
+                 c12 = M.xy * M.xz - M.xx * M.yz, c22 = M.xx * M.yy - M.xy * M.xy;
+    const double det = M.xx * c00 + M.xy * c01 + M.xz * c02;
+    if (!(det > 0.05)) return g;
+    const double inv = 1 / det;
+    Mat3 m_inverse;
+    m_inverse(0, 0) = c00 * inv, m_inverse(0, 1) = m_inverse(1, 0) = c01 * inv;
+    m_inverse(0, 2) = m_inverse(2, 0) = c02 * inv, m_inverse(1, 1) = c11 * inv;
+    m_inverse(1, 2) = m_inverse(2, 1) = c12 * inv, m_inverse(2, 2) = c22 * inv;
+    return g * m_inverse;
+}
+
+// The per-particle part of the solid pair terms, once per evaluation: sigma / rho^2 with the
+// damaged tensile part removed, Gray's R, the contact pressure and the bond key.
+void prepare_solid_state(const ParticleView& p, const SolidView& sv, const RateSettings& s,
+                         std::vector<RateWorkspace::SolidState>& out) {
+    out.resize(p.position.size());
+    parallel_for(out.size(), [&](std::size_t i) {
+        const double rho = p.density[i], inv_rho2 = 1 / (rho * rho);
+        RateWorkspace::SolidState st{};
+        const std::int32_t mat = sv.material[i];
+        if (mat < 0) {
+            st.stress = SymTensor3::diagonal(-p.pressure[i] * inv_rho2);
+            st.contact = p.pressure[i] * inv_rho2;
+            st.bond = -1;
+            st.fluid = 1;
+            st.sound_speed = s.sound_speed;
+        } else {
+            const double D = sv.damage[i];
+            const SymTensor3 sigma =
+                total_stress(p.pressure[i], symmetric_part(sv.deviatoric_stress[i]));
+            st.stress = inv_rho2 * damaged_stress(sigma, D);
+            st.artificial = artificial_stress(st.stress, s.artificial_stress.coefficient);
+            st.contact = std::max(p.pressure[i], 0.0) * inv_rho2;
+            st.bond = D < 1 ? sv.body[i] : -2;
+            st.fluid = 0;
+            st.sound_speed = sv.materials[mat].sound_speed;
+        }
+        out[i] = st;
+    });
+}
 
 // Adds one particle's reaction on wall body `body` to the thread's totals: the torque about
 // the body's torque point p is sum (x_k - p) x F_k = moment - p x force. Values, not
@@ -26,8 +76,9 @@ inline void add_reaction(RateWorkspace::Accumulator& acc, std::uint32_t body, Ve
     acc.torque[body] += moment - cross(torque_points[body], force);
 }
 
-template <SmoothingKernel K, bool Periodic, bool Diffusion, bool Xsph>
-void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs, const WallView& w,
+template <SmoothingKernel K, bool Periodic, bool Diffusion, bool Xsph, bool Solids>
+void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
+              const NeighbourLists& pairs, const WallView& w,
               const NeighbourLists& wall_pairs, const RateSettings& s, Rates& out,
               RateWorkspace& work) {
     const double support2 = kernel.support() * kernel.support();
@@ -49,6 +100,67 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
     });
     std::vector<RateWorkspace::Accumulator>& sums = work.sums;
     sums.resize(threads);
+    if constexpr (Solids) prepare_solid_state(p, sv, s, work.solid);
+    const RateWorkspace::SolidState* const solid = work.solid.data();
+    const ArtificialViscosity av = s.artificial_viscosity;
+    const bool artificial_stress = s.artificial_stress.coefficient > 0;
+    const int stress_exponent = s.artificial_stress.exponent;
+    const double inverse_w_dx = 1 / kernel.value(dx);
+    const bool correct_gradient = s.gradient_correction;
+
+    // A pair with a solid in it (rates.hpp): adds to a_i, a_j and the velocity gradients.
+    auto solid_pair = [&](const RateWorkspace::SolidState& ti,
+                          const RateWorkspace::SolidState& tj,
+                          const RateWorkspace::PairState& si, const RateWorkspace::PairState& sj,
+                          const Vec3& r, double r2, double F, const Vec3& vij, double v_dot_r,
+                          Vec3& a_i, Vec3& a_j, Mat3& grad_i, Mat3& grad_j, SymTensor3& moment_i,
+                          SymTensor3& moment_j) {
+        if (ti.bond == tj.bond && ti.bond >= 0) {
+            // Bonded: eq. 6 with Gray's artificial stress and Monaghan's viscosity.
+            SymTensor3 T = ti.stress + tj.stress;
+            if (artificial_stress) {
+                const double f = artificial_stress_factor(kernel.value(std::sqrt(r2)),
+                                                          inverse_w_dx, stress_exponent);
+                T += f * (ti.artificial + tj.artificial);
+            }
+            const double pi = monaghan_viscosity(v_dot_r, r2, eta2, s.h,
+                                                 0.5 * (ti.sound_speed + tj.sound_speed),
+                                                 0.5 * (si.rho + sj.rho), av);
+            const Vec3 push = F * (T * r - pi * r);  // (T - Pi I) . grad_a W
+            a_i += sj.m * push;
+            a_j -= si.m * push;
+            // eqs. 11-12: grad v_a = -sum_b V_b v_ab (x) grad_a W_ab, the same outer product
+            // for b (v_ba (x) grad_b W_ba = v_ab (x) grad_a W_ab).
+            const double wi = -sj.m / sj.rho * F, wj = -si.m / si.rho * F;
+            for (int x = 0; x < 3; ++x)
+                for (int y = 0; y < 3; ++y) {
+                    const double o = vij[x] * r[y];
+                    grad_i(x, y) += wi * o;
+                    grad_j(x, y) += wj * o;
+                }
+            if (correct_gradient) {
+                // M_a = sum_b V_b (x_b - x_a) (x) grad_a W_ab, the same r (x) r for b.
+                const SymTensor3 rr{r.x * r.x, r.y * r.y, r.z * r.z,
+                                    r.x * r.y, r.x * r.z, r.y * r.z};
+                moment_i += wi * rr;
+                moment_j += wj * rr;
+            }
+            return;
+        }
+        // Unbonded: each side pushes with its pressure (tension dropped for solids).
+        double bracket = ti.contact + tj.contact;
+        if (!ti.fluid && !tj.fluid) {
+            bracket += monaghan_viscosity(v_dot_r, r2, eta2, s.h,
+                                          0.5 * (ti.sound_speed + tj.sound_speed),
+                                          0.5 * (si.rho + sj.rho), av);
+        } else {
+            const double mu_fluid = ti.fluid ? si.mu : sj.mu;  // eq. 2 with the fluid's mu
+            bracket -= xi * 2 * mu_fluid * v_dot_r / (si.rho * sj.rho * (r2 + eta2));
+        }
+        const Vec3 push = (bracket * F) * r;
+        a_i -= sj.m * push;
+        a_j += si.m * push;
+    };
 
 #pragma omp parallel
     {
@@ -57,6 +169,12 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
         acc.acceleration.assign(n, Vec3{});
         acc.density_rate.assign(n, 0.0);
         if constexpr (Xsph) acc.drift.assign(n, Vec3{});
+        if constexpr (Solids) acc.velocity_gradient.assign(n, Mat3{});
+        if constexpr (Solids)
+            if (correct_gradient) acc.gradient_moment.assign(n, SymTensor3{});
+        Mat3* const grad = acc.velocity_gradient.data();
+        SymTensor3* const moment = acc.gradient_moment.data();
+        SymTensor3 no_moment;
         acc.force.assign(w.body_count, Vec3{});
         acc.torque.assign(w.body_count, Vec3{});
         Vec3* const a = acc.acceleration.data();
@@ -68,6 +186,8 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
             const RateWorkspace::PairState si = state[i];
             Vec3 a_i{}, drift_i{};
             double drho_i = 0;
+            Mat3 grad_i{};
+            SymTensor3 moment_i{};
 
             for (const std::uint32_t j : pairs.of(i)) {
                 const RateWorkspace::PairState& sj = state[j];
@@ -89,6 +209,15 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                     drho_i += sj.m / sj.rho * d;
                     drho[j] -= si.m / si.rho * d;
                 }
+                if constexpr (Solids) {
+                    const RateWorkspace::SolidState& ti = solid[i];
+                    const RateWorkspace::SolidState& tj = solid[j];
+                    if (!(ti.fluid & tj.fluid)) {
+                        solid_pair(ti, tj, si, sj, r, r2, F, vij, v_dot_r, a_i, a[j], grad_i,
+                                   grad[j], moment_i, correct_gradient ? moment[j] : no_moment);
+                        continue;
+                    }
+                }
                 // eq. 2: the bracket is symmetric in a and b, grad_b W_ba = -grad_a W_ab.
                 const double mu_pair =
                     si.mu == sj.mu ? 2 * si.mu : cleary_pair_viscosity(si.mu, sj.mu);
@@ -106,7 +235,16 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
 
             // Walls: penalty for the pressure term, eq. 2's viscous term with the wall's velocity.
             const double rho0_i = p.rest_density[i];
-            const double wall_viscosity = 2 * si.mu;  // 4 mu mu / (mu + mu)
+            double wall_viscosity = 2 * si.mu;  // 4 mu mu / (mu + mu)
+            PenaltyParams penalty = s.penalty;
+            if constexpr (Solids) {
+                if (!solid[i].fluid) {
+                    // Frictionless contact, the penalty at the solid's own sound speed.
+                    wall_viscosity = 0;
+                    const double c = solid[i].sound_speed;
+                    penalty.strength = s.penalty.strength * (c * c) / (s.sound_speed * s.sound_speed);
+                }
+            }
             // This particle's reaction on the current wall body: the force and its moment
             // about the origin, sum x_k x F_k (moved to the body's torque point when added).
             std::uint32_t body = UINT32_MAX;
@@ -146,7 +284,7 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
                             away = (si.x - c) / distance;
                         }
                     }
-                    const PenaltyValue pv = penalty_value(distance, s.penalty);
+                    const PenaltyValue pv = penalty_value(distance, penalty);
                     a_wall = (pv.acceleration * weight) * away;
                     // The tangential part of the potential's gradient (wall_penalty.hpp).
                     if (t > 1e-12 * dx) {
@@ -179,6 +317,10 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
             add_reaction(acc, body, body_force, body_moment, w.torque_points);
             a[i] += a_i;
             drho[i] += drho_i;
+            if constexpr (Solids) {
+                grad[i] += grad_i;
+                if (correct_gradient) moment[i] += moment_i;
+            }
             if constexpr (Xsph) acc.drift[i] += drift_i;
         }
     }
@@ -195,6 +337,22 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
         }
         out.acceleration[i] = a;
         out.density_rate[i] = d;
+        if constexpr (Solids) {
+            const std::int32_t mat = sv.material[i];
+            if (mat >= 0) {
+                Mat3 g{};
+                for (int t = 0; t < threads; ++t) g += sums[t].velocity_gradient[i];
+                if (correct_gradient) {
+                    SymTensor3 M{};
+                    for (int t = 0; t < threads; ++t) M += sums[t].gradient_moment[i];
+                    g = corrected_gradient(g, M);
+                }
+                out.stress_rate[i] = to_mat3(jaumann_stress_rate(
+                    symmetric_part(sv.deviatoric_stress[i]), g, sv.materials[mat].shear_modulus));
+            } else {
+                out.stress_rate[i] = Mat3{};
+            }
+        }
         if constexpr (Xsph) out.xsph_drift[i] = s.xsph * drift;
     });
     out.wall_force.assign(w.body_count, Vec3{});
@@ -208,11 +366,11 @@ void evaluate(const K kernel, const ParticleView& p, const NeighbourLists& pairs
 
 template <SmoothingKernel K, bool... B>
 void dispatch(const K& kernel, Flags f, auto&&... args) {
-    if constexpr (sizeof...(B) == 3) {
+    if constexpr (sizeof...(B) == 4) {
         evaluate<K, B...>(kernel, args...);
     } else {
-        const bool flag =
-            sizeof...(B) == 0 ? f.periodic : (sizeof...(B) == 1 ? f.diffusion : f.xsph);
+        const bool flags[4] = {f.periodic, f.diffusion, f.xsph, f.solids};
+        const bool flag = flags[sizeof...(B)];
         if (flag)
             dispatch<K, B..., true>(kernel, f, args...);
         else
@@ -222,12 +380,15 @@ void dispatch(const K& kernel, Flags f, auto&&... args) {
 
 }  // namespace
 
-void evaluate_rates(const ParticleView& particles, const NeighbourLists& pairs,
-                    const WallView& walls, const NeighbourLists& wall_pairs,
-                    const RateSettings& settings, Rates& rates, RateWorkspace& work) {
-    const Flags flags{settings.box.any(), settings.density_diffusion > 0, settings.xsph > 0};
+void evaluate_rates(const ParticleView& particles, const SolidView& solids,
+                    const NeighbourLists& pairs, const WallView& walls,
+                    const NeighbourLists& wall_pairs, const RateSettings& settings, Rates& rates,
+                    RateWorkspace& work) {
+    const Flags flags{settings.box.any(), settings.density_diffusion > 0, settings.xsph > 0,
+                      solids.any()};
     visit_kernel(settings.kernel, settings.h, [&](const auto kernel) {
-        dispatch(kernel, flags, particles, pairs, walls, wall_pairs, settings, rates, work);
+        dispatch(kernel, flags, particles, solids, pairs, walls, wall_pairs, settings, rates,
+                 work);
     });
 }
 

@@ -5,6 +5,14 @@
 // wall_penalty.hpp in place of the pressure term, and the viscous term of eq. 2 with the
 // wall's velocity (no-slip), a wall sample counting as a particle of the fluid's rest density
 // and mass rho0 A_k dx (one layer of thickness dx behind area A_k).
+// Solid particles (paper eq. 6, physics/solid/): pairs of one body whose particles are both
+// intact (D < 1) are bonded and carry the full stress sigma_a/rho_a^2 + sigma_b/rho_b^2, Gray's
+// artificial stress and Monaghan's artificial viscosity, and give the velocity gradient of
+// eqs. 11-12; every other pair with a solid in it (two bodies, a broken bond, solid and fluid)
+// only pushes: each side's pressure, its tensile part dropped for solids, and the artificial
+// viscosity (solid-solid) or the fluid's viscous term (solid-fluid). Solids meet walls through
+// the penalty with their own sound speed, D = strength c_a^2, and no friction (the paper's
+// frictionless food-teeth contact).
 // Optional, off unless the scene asks: density diffusion (delta-SPH, Molteni & Colagrossi
 // 2009) and XSPH drift (Monaghan 1989).
 #pragma once
@@ -14,9 +22,13 @@
 #include <span>
 #include <vector>
 
+#include "bolus/core/mat3.hpp"
+#include "bolus/core/sym_tensor3.hpp"
 #include "bolus/core/vec3.hpp"
 #include "bolus/kernels/kernel.hpp"
 #include "bolus/neighbours/neighbour_list.hpp"
+#include "bolus/physics/solid/artificial_stress.hpp"
+#include "bolus/physics/solid/artificial_viscosity.hpp"
 #include "bolus/physics/wall_penalty.hpp"
 
 namespace bolus {
@@ -24,6 +36,19 @@ namespace bolus {
 struct ParticleView {
     std::span<const Vec3> position, velocity;
     std::span<const double> density, pressure, mass, viscosity, rest_density;
+};
+
+// What the pair pass needs of the solid particles; empty spans when the scene has none.
+struct SolidView {
+    struct Material {
+        double sound_speed, shear_modulus;
+    };
+    std::span<const std::int32_t> material;  // index into `materials`, -1 for fluid
+    std::span<const std::int32_t> body;
+    std::span<const Mat3> deviatoric_stress;  // S at the evaluation's state
+    std::span<const double> damage;
+    std::vector<Material> materials;
+    bool any() const { return !material.empty(); }
 };
 
 struct WallView {
@@ -47,12 +72,17 @@ struct RateSettings {
     double density_diffusion = 0;  // delta; 0 off
     double xsph = 0;               // epsilon; 0 off
     PeriodicBox box;
+    // Solids
+    ArtificialViscosity artificial_viscosity{};
+    ArtificialStress artificial_stress{};
+    bool gradient_correction = false;  // velocity gradient times M^{-1} (rates.cpp)
 };
 
 struct Rates {
     std::span<Vec3> acceleration;
     std::span<double> density_rate;
     std::span<Vec3> xsph_drift;  // filled only when settings.xsph > 0
+    std::span<Mat3> stress_rate;  // dS/dt (eq. 10) of solid particles; filled when there are solids
     // Reaction on each wall body (the negative of what its samples did to the particles).
     std::vector<Vec3> wall_force, wall_torque;
 };
@@ -65,13 +95,25 @@ struct RateWorkspace {
         Vec3 x, v;
         double p_over_rho2, rho, m, mu;
     };
+    // What a pair needs of a particle's solid state (all particles when there are solids).
+    struct SolidState {
+        SymTensor3 stress;      // sigma / rho^2, tension of damaged particles removed
+        SymTensor3 artificial;  // Gray's R_a
+        double contact;         // P+ / rho^2 for solids, P / rho^2 for fluid: unbonded pairs
+        double sound_speed;
+        std::int32_t bond;      // body of an intact solid particle; -1 fluid, -2 broken
+        std::int32_t fluid;     // 1 for fluid
+    };
     // One thread's sums of the symmetric pair terms.
     struct Accumulator {
+        std::vector<Mat3> velocity_gradient;     // solids
+        std::vector<SymTensor3> gradient_moment;  // solids, with gradient_correction
         std::vector<Vec3> acceleration, drift;
         std::vector<double> density_rate;
         std::vector<Vec3> force, torque;  // per wall body
     };
     std::vector<PairState> state;
+    std::vector<SolidState> solid;
     std::vector<Accumulator> sums;
 };
 
@@ -79,8 +121,8 @@ struct RateWorkspace {
 // contribution added to both particles (Newton's third law), so each pair costs one kernel
 // evaluation. Each thread sums into its own buffer and the buffers are added in thread order:
 // the result is the same for the same thread count.
-void evaluate_rates(const ParticleView& particles, const NeighbourLists& pairs,
-                    const WallView& walls, const NeighbourLists& wall_pairs,
+void evaluate_rates(const ParticleView& particles, const SolidView& solids,
+                    const NeighbourLists& pairs, const WallView& walls, const NeighbourLists& wall_pairs,
                     const RateSettings& settings, Rates& rates, RateWorkspace& work);
 
 }  // namespace bolus

@@ -10,6 +10,9 @@
 
 #include "bolus/core/vec3.hpp"
 #include "bolus/kernels/kernel.hpp"
+#include "bolus/physics/solid/artificial_stress.hpp"
+#include "bolus/physics/solid/artificial_viscosity.hpp"
+#include "bolus/physics/solid/material.hpp"
 
 namespace bolus {
 
@@ -49,6 +52,7 @@ struct ShapeConfig {
     double radius = 0;                // sphere, cylinder; torus: major radius
     double minor_radius = 0;          // torus: tube radius
     double length = 0;                // cylinder
+    double inner_radius = 0;          // cylinder: hollow within this radius (a tube, a ring)
     Vec3 radii{0, 0, 0};              // ellipsoid semi-axes
     // mesh
     std::string mesh_file;  // resolved path
@@ -64,6 +68,33 @@ struct FluidConfig {
     ShapeConfig region;       // filled on the lattice at the scene's spacing
     Vec3 initial_velocity{0, 0, 0};
     bool hydrostatic_start = true;  // initial density from p = rho0 g (H - z)
+};
+
+// A part of a solid body made of another material (a layer, a core, an inclusion).
+struct InclusionConfig {
+    std::string material;
+    ShapeConfig region;
+};
+
+// A solid body: a region filled on the lattice, of one material except where an inclusion
+// says otherwise; particles inside a clamp region are held fixed.
+struct SolidConfig {
+    std::string name = "solid";
+    std::string material;  // a SolidMaterial's name
+    ShapeConfig region;
+    Vec3 initial_velocity{0, 0, 0};
+    // Initial velocity v0 + omega x (x - centre) when angular_velocity is not zero (rad/s).
+    Vec3 angular_velocity{0, 0, 0};
+    Vec3 rotation_center{0, 0, 0};
+    std::uint64_t seed = 1;  // flaw placement of brittle materials
+    std::vector<InclusionConfig> inclusions;
+    std::vector<ShapeConfig> clamps;
+};
+
+// An axis-aligned box over which probes.csv reports solid statistics.
+struct ProbeRegionConfig {
+    std::string name;
+    Vec3 min, max;
 };
 
 // A wall body: a triangle mesh (from a file or a primitive box), sampled at about the particle
@@ -113,11 +144,21 @@ struct SceneConfig {
     double penalty_range = 0.5;      // r0 as a fraction of dx: the lattice sits dx/2 from walls
     int penalty_p1 = 12, penalty_p2 = 4;
 
+    // [solid_numerics]
+    ArtificialViscosity artificial_viscosity{};
+    ArtificialStress artificial_stress{};
+    double solid_courant = 0.5;  // eq. 13's factor
+    bool gradient_correction = true;  // the velocity gradient made exact for linear fields
+    int fragment_min_particles = 5;
+
     // [output]
     int checkpoint_every_steps = 0;        // 0: not by step count
     double checkpoint_every_minutes = 10;  // 0: not by wall time
 
     std::vector<FluidConfig> fluids;
+    std::vector<SolidMaterial> materials;
+    std::vector<SolidConfig> solids;
+    std::vector<ProbeRegionConfig> probe_regions;
     std::vector<WallConfig> walls;
 };
 

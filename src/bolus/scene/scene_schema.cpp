@@ -194,6 +194,12 @@ Table region_table() {
                     s::number("radius").with_unit("m").above(0).describe("The radius."));
                 v.params.push_back(s::number("length").with_unit("m").above(0).describe(
                     "The length along the axis."));
+                v.params.push_back(s::number("inner_radius")
+                                       .with_default(0.0)
+                                       .with_unit("m")
+                                       .at_least(0)
+                                       .describe("Hollow within this distance of the axis: a "
+                                                 "tube or ring (below `radius`)."));
                 break;
             case ShapeConfig::Kind::ellipsoid:
                 v.doc = "An axis-aligned ellipsoid.";
@@ -308,6 +314,86 @@ Table wall_table() {
     return t;
 }
 
+Table material_table() {
+    const SolidMaterial d;
+    Table t;
+    t.doc =
+        "A solid material. Give the elastic constants as `bulk_modulus` and `shear_modulus`, or "
+        "as `youngs_modulus` and `poisson_ratio`. `yield_stress` makes it elastoplastic, "
+        "`flaw_density` brittle.";
+    t.params.push_back(s::string("name").describe("The name solids and inclusions refer to."));
+    t.params.push_back(
+        s::number("density").with_default(d.density).with_unit("kg/m^3").above(0).describe(
+            "The rest density rho0."));
+    t.params.push_back(s::number("bulk_modulus").optional().with_unit("Pa").above(0).describe(
+        "The bulk modulus K; the sound speed is sqrt(K / rho0) (eq. 8)."));
+    t.params.push_back(s::number("shear_modulus").optional().with_unit("Pa").above(0).describe(
+        "The shear modulus G."));
+    t.params.push_back(s::number("youngs_modulus").optional().with_unit("Pa").above(0).describe(
+        "Young's modulus E, instead of K and G."));
+    t.params.push_back(s::number("poisson_ratio").optional().with_unit("1").above(-1).below(0.5).describe(
+        "Poisson's ratio nu, with `youngs_modulus`."));
+    t.params.push_back(s::number("yield_stress").optional().with_unit("Pa").above(0).describe(
+        "The von Mises yield stress sigma_y; left out, the material stays elastic."));
+    t.params.push_back(s::number("hardening").with_default(d.hardening).with_unit("Pa").at_least(0).describe(
+        "The linear hardening modulus H (eq. 16); 0 is perfectly plastic."));
+    t.params.push_back(s::number("flaw_density").optional().with_unit("1/m^3").above(0).describe(
+        "The Weibull flaw density k (eq. 20); left out, the material does not fracture."));
+    t.params.push_back(s::number("weibull_modulus").with_default(d.weibull_modulus).with_unit("1").above(0).describe(
+        "The Weibull modulus m."));
+    t.params.push_back(s::number("crack_speed").optional().with_unit("m/s").above(0).describe(
+        "The crack growth speed C_g (eq. 20); default 0.4 of the longitudinal wave speed "
+        "sqrt((K + 4 G / 3) / rho0) (Benz & Asphaug 1994)."));
+    return t;
+}
+
+Table solid_table() {
+    const SolidConfig d;
+    Table t;
+    t.params.push_back(s::string("name").with_default(d.name).describe(
+        "The body's name in output files (unique among bodies)."));
+    t.params.push_back(s::string("material").describe("The name of the body's material."));
+    t.params.push_back(s::vec3("initial_velocity")
+                           .with_default(d.initial_velocity)
+                           .with_unit("m/s")
+                           .describe("The velocity of every particle at t = 0."));
+    t.params.push_back(s::vec3("angular_velocity")
+                           .with_default(d.angular_velocity)
+                           .with_unit("rad/s")
+                           .describe("An initial spin omega: v = v0 + omega x (x - rotation_center)."));
+    t.params.push_back(s::vec3("rotation_center")
+                           .with_default(d.rotation_center)
+                           .with_unit("m")
+                           .describe("The point the initial spin turns about."));
+    t.params.push_back(s::integer("seed")
+                           .with_default(static_cast<std::int64_t>(d.seed))
+                           .at_least(0)
+                           .describe("The seed of the flaw placement (brittle materials)."));
+    t.params.push_back(
+        s::table("region", region_table()).describe("The region the solid fills at t = 0."));
+    Table inclusion;
+    inclusion.doc = "A part of the body made of another material.";
+    inclusion.params.push_back(s::string("material").describe("The inclusion's material."));
+    inclusion.params.push_back(
+        s::table("region", region_table()).describe("Where, within the body, it is."));
+    t.params.push_back(s::table_list("inclusion", std::move(inclusion))
+                           .describe("Parts of another material (later ones win)."));
+    Table clamp;
+    clamp.doc = "Particles held fixed at their initial positions.";
+    clamp.params.push_back(s::table("region", region_table()).describe("The clamped region."));
+    t.params.push_back(s::table_list("clamp", std::move(clamp)).describe("Clamped parts."));
+    return t;
+}
+
+Table probe_region_table() {
+    Table t;
+    t.doc = "A box (make it wide to get a slab) over which probes.csv reports solid statistics.";
+    t.params.push_back(s::string("name").describe("The region's name, the prefix of its columns."));
+    t.params.push_back(s::vec3("min").with_unit("m").describe("The lowest corner."));
+    t.params.push_back(s::vec3("max").with_unit("m").describe("The highest corner."));
+    return t;
+}
+
 Table build_scene_schema() {
     const SceneConfig d;
     Table scene;
@@ -419,6 +505,47 @@ Table build_scene_schema() {
                      .at_most(64)
                      .describe("The attractive exponent."));
 
+    Table solid;
+    solid.doc = "Numerical terms of the solid model (paper eqs. 6 and 13).";
+    add(solid, s::number("artificial_viscosity_alpha")
+                   .with_default(d.artificial_viscosity.alpha)
+                   .with_unit("1")
+                   .at_least(0)
+                   .describe("Monaghan's linear artificial viscosity alpha."));
+    add(solid, s::number("artificial_viscosity_beta")
+                   .with_default(d.artificial_viscosity.beta)
+                   .with_unit("1")
+                   .at_least(0)
+                   .describe("Monaghan's quadratic artificial viscosity beta."));
+    add(solid, s::number("artificial_stress")
+                   .with_default(d.artificial_stress.coefficient)
+                   .with_unit("1")
+                   .at_least(0)
+                   .at_most(1)
+                   .describe("Gray et al.'s artificial stress coefficient epsilon; 0 is off."));
+    add(solid, s::integer("artificial_stress_exponent")
+                   .with_default(d.artificial_stress.exponent)
+                   .at_least(1)
+                   .at_most(16)
+                   .describe("The exponent n of the artificial stress factor (W(r) / W(dx))^n."));
+    add(solid, s::number("courant")
+                   .with_default(d.solid_courant)
+                   .with_unit("1")
+                   .above(0)
+                   .at_most(1)
+                   .describe("The factor of eq. 13, dt = courant h / c."));
+    add(solid, s::boolean("gradient_correction")
+                   .with_default(d.gradient_correction)
+                   .describe("Correct the SPH velocity gradient of eqs. 11-12 so that it is exact "
+                             "for linear fields (Randles & Libersky 1996): without it a free "
+                             "surface is too soft (a compressed cylinder's stiffness is 0.93 E "
+                             "instead of 1.01 E); false gives the paper's plain sums."));
+    add(solid, s::integer("fragment_min_particles")
+                   .with_default(d.fragment_min_particles)
+                   .at_least(1)
+                   .at_most(1000000)
+                   .describe("Connected pieces with fewer particles count as dust, not fragments."));
+
     Table output;
     add(output,
         s::integer("checkpoint_every_steps")
@@ -442,9 +569,16 @@ Table build_scene_schema() {
     add(root, s::table("penalty", std::move(penalty))
                   .defaulted()
                   .describe("The repulsive force that keeps fluid out of walls."));
+    add(root, s::table("solid_numerics", std::move(solid))
+                  .defaulted()
+                  .describe("Artificial viscosity, artificial stress and time step of solids."));
     add(root, s::table("output", std::move(output)).defaulted().describe("Checkpoints."));
     add(root, s::table_list("fluid", fluid_table()).describe("A fluid body."));
     add(root, s::table_list("wall", wall_table()).describe("A rigid wall body."));
+    add(root, s::table_list("material", material_table()).describe("A solid material."));
+    add(root, s::table_list("solid", solid_table()).describe("A solid body (food)."));
+    add(root, s::table_list("probe_region", probe_region_table())
+                  .describe("A region with its own solid statistics in probes.csv."));
     return root;
 }
 
@@ -512,6 +646,48 @@ class Converter {
             c.walls.push_back(wall(w));
             name_used(w, c.walls.back().name);
         }
+
+        const s::Reader sn = *root.table("solid_numerics");
+        c.artificial_viscosity = {sn.number("artificial_viscosity_alpha"),
+                                  sn.number("artificial_viscosity_beta")};
+        c.artificial_stress = {sn.number("artificial_stress"),
+                               static_cast<int>(sn.integer("artificial_stress_exponent"))};
+        c.solid_courant = sn.number("courant");
+        c.gradient_correction = sn.boolean("gradient_correction");
+        c.fragment_min_particles = static_cast<int>(sn.integer("fragment_min_particles"));
+
+        std::map<std::string, std::string> material_at;  // name -> location
+        for (const auto& m : root.table_list("material")) {
+            c.materials.push_back(material(m));
+            auto [it, fresh] = material_at.emplace(c.materials.back().name,
+                                                   s::location(m.where("name")));
+            if (!fresh)
+                errors_.error(m.where("name"), m.path("name"),
+                              fmt::format("duplicate material name \"{}\", already used at {}",
+                                          c.materials.back().name, it->second));
+        }
+        auto material_known = [&](const s::Reader& r) {
+            const std::string name = r.string("material");
+            if (material_at.count(name)) return;
+            std::vector<std::string> names;
+            for (const auto& m : c.materials) names.push_back(m.name);
+            std::string hint = names.empty() ? "no [[material]] is declared"
+                                             : fmt::format("the materials are: {}", fmt::join(names, ", "));
+            if (auto near = s::closest_match(name, names)) hint = fmt::format("did you mean \"{}\"?", *near);
+            errors_.error(r.where("material"), r.path("material"),
+                          fmt::format("unknown material \"{}\" ({})", name, hint));
+        };
+        for (const auto& so : root.table_list("solid")) {
+            c.solids.push_back(solid(so));
+            name_used(so, c.solids.back().name);
+            material_known(so);
+            for (const auto& inc : so.table_list("inclusion")) material_known(inc);
+        }
+        for (const auto& pr : root.table_list("probe_region")) {
+            ProbeRegionConfig r{pr.string("name"), pr.vec3("min"), pr.vec3("max")};
+            above_min(pr, r.min, r.max);
+            c.probe_regions.push_back(r);
+        }
         return c;
     }
 
@@ -565,6 +741,11 @@ class Converter {
                 nonzero(r, "axis", sh.axis);
                 sh.radius = r.number("radius");
                 sh.length = r.number("length");
+                sh.inner_radius = r.number("inner_radius");
+                if (sh.inner_radius >= sh.radius)
+                    errors_.error(r.where("inner_radius"), r.path("inner_radius"),
+                                  fmt::format("must be below radius ({}), got {}", sh.radius,
+                                              sh.inner_radius));
                 break;
             case ShapeConfig::Kind::ellipsoid:
                 sh.center = r.vec3("center");
@@ -600,6 +781,50 @@ class Converter {
         f.hydrostatic_start = r.boolean("hydrostatic_start");
         f.region = region(*r.table("region"));
         return f;
+    }
+
+    SolidMaterial material(const s::Reader& r) {
+        SolidMaterial m;
+        m.name = r.string("name");
+        m.density = r.number("density");
+        const auto K = r.optional_number("bulk_modulus"), G = r.optional_number("shear_modulus");
+        const auto E = r.optional_number("youngs_modulus"), nu = r.optional_number("poisson_ratio");
+        if (K && G && !E && !nu) {
+            m.bulk_modulus = *K;
+            m.shear_modulus = *G;
+        } else if (E && nu && !K && !G) {
+            m.bulk_modulus = *E / (3 * (1 - 2 * *nu));
+            m.shear_modulus = *E / (2 * (1 + *nu));
+        } else {
+            errors_.error(r.where("name"), r.path("name"),
+                          "give either bulk_modulus and shear_modulus, or youngs_modulus and "
+                          "poisson_ratio (exactly one pair)");
+        }
+        if (auto y = r.optional_number("yield_stress")) m.yield_stress = *y;
+        m.hardening = r.number("hardening");
+        m.weibull_modulus = r.number("weibull_modulus");
+        if (auto k = r.optional_number("flaw_density")) m.flaw_density = *k;
+        if (auto cg = r.optional_number("crack_speed"))
+            m.crack_speed = *cg;
+        else
+            m.crack_speed =
+                0.4 * std::sqrt((m.bulk_modulus + 4.0 / 3.0 * m.shear_modulus) / m.density);
+        return m;
+    }
+
+    SolidConfig solid(const s::Reader& r) {
+        SolidConfig so;
+        so.name = r.string("name");
+        so.material = r.string("material");
+        so.initial_velocity = r.vec3("initial_velocity");
+        so.angular_velocity = r.vec3("angular_velocity");
+        so.rotation_center = r.vec3("rotation_center");
+        so.seed = static_cast<std::uint64_t>(r.integer("seed"));
+        so.region = region(*r.table("region"));
+        for (const auto& inc : r.table_list("inclusion"))
+            so.inclusions.push_back({inc.string("material"), region(*inc.table("region"))});
+        for (const auto& cl : r.table_list("clamp")) so.clamps.push_back(region(*cl.table("region")));
+        return so;
     }
 
     // `scale`: SI units per file unit of the profile's value (radians per degree for an angle).

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bolus/analysis/solid_statistics.hpp"
 #include "bolus/core/error.hpp"
 #include "bolus/core/file_io.hpp"
 #include "bolus/core/parallel.hpp"
@@ -27,21 +28,73 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The groups whose solid statistics probes.csv reports: each solid body, then each region.
+std::vector<StatGroup> stat_groups(const Simulation& sim) {
+    std::vector<StatGroup> groups;
+    const auto& bodies = sim.bodies();
+    for (std::size_t b = 0; b < bodies.size(); ++b)
+        if (bodies[b].solid()) groups.push_back({bodies[b].name, static_cast<std::int32_t>(b)});
+    for (const auto& r : sim.scene().probe_regions) {
+        StatGroup g{r.name};
+        g.has_box = true;
+        g.box_min = r.min;
+        g.box_max = r.max;
+        groups.push_back(g);
+    }
+    return groups;
+}
+
 std::vector<std::string> probe_columns(const Simulation& sim) {
     std::vector<std::string> c = {"time",           "dt",        "step",
                                   "kinetic_energy", "max_speed", "total_mass"};
     for (const auto& w : sim.walls().bodies())
         for (const char* q : {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz"}) c.push_back(w.name + "_" + q);
+    if (sim.has_solids()) {
+        for (const char* q : {"elastic_energy", "momentum_x", "momentum_y", "momentum_z",
+                              "fragments", "largest_fragment_fraction", "dust_volume"})
+            c.push_back(q);
+        for (const StatGroup& g : stat_groups(sim))
+            for (const char* q : {"von_mises_mean", "von_mises_max", "plastic_strain_mean",
+                                  "plastic_strain_max", "damage_mean", "damage_max"})
+                c.push_back(g.name + "_" + q);
+    }
     return c;
 }
 
-std::vector<double> probe_row(const Simulation& sim) {
+// Also fills the derived solid fields (von Mises, principal stresses, fragments) that the
+// frame written with this row shows.
+std::vector<double> probe_row(Simulation& sim) {
     std::vector<double> row = {
         sim.time(),           sim.time_step(), static_cast<double>(sim.step_count()),
         sim.kinetic_energy(), sim.max_speed(), sim.total_mass()};
     for (std::size_t b = 0; b < sim.walls().bodies().size(); ++b) {
         const Vec3 f = sim.wall_force()[b], t = sim.wall_torque()[b];
         row.insert(row.end(), {f.x, f.y, f.z, t.x, t.y, t.z});
+    }
+    if (sim.has_solids()) {
+        const Simulation::FragmentReport fr = sim.update_derived_fields();
+        const Vec3 p = sim.momentum();
+        row.insert(row.end(), {sim.elastic_energy(), p.x, p.y, p.z, static_cast<double>(fr.count),
+                               fr.largest_fraction, fr.dust_volume});
+        const ParticleStore& st = sim.particles();
+        const ParticleFields& f = sim.fields();
+        const std::size_t n = st.size();
+        std::vector<std::uint8_t> is_solid(n);
+        std::vector<double> volume(n);
+        const auto material = st[f.material];
+        const auto m = st[f.mass];
+        const auto rho = st[f.density];
+        for (std::size_t i = 0; i < n; ++i) {
+            is_solid[i] = material[i] >= 0;
+            volume[i] = m[i] / rho[i];
+        }
+        const StatInput in{st[f.position],  st[f.body],           is_solid,     volume,
+                           st[f.von_mises], st[f.plastic_strain], st[f.damage]};
+        for (const StatGroup& g : stat_groups(sim)) {
+            const SolidStats s = solid_statistics(in, g);
+            row.insert(row.end(), {s.von_mises_mean, s.von_mises_max, s.plastic_strain_mean,
+                                   s.plastic_strain_max, s.damage_mean, s.damage_max});
+        }
     }
     return row;
 }
@@ -124,6 +177,7 @@ class Session {
 
     void write_output() {
         const std::string tag = fmt::format("{:06d}", frame_);
+        const std::vector<double> row = probe_row(sim_);  // first: it fills derived fields
         if (options_.write_frames) {
             const std::string particles = "frames/particles_" + tag + ".vtu";
             write_vtu(dir_ / particles, sim_.particles(), sim_.fields().position,
@@ -142,7 +196,7 @@ class Session {
             }
             pvd_.write();
         }
-        probes_.append(probe_row(sim_));
+        probes_.append(row);
         ++frame_;
         while (next_output_ <= sim_.time() + 1e-12) next_output_ += scene_.output_interval;
     }

@@ -17,7 +17,9 @@
 #include "bolus/geometry/mesh_io.hpp"
 #include "bolus/geometry/mesh_report.hpp"
 #include "bolus/geometry/shapes.hpp"
+#include "bolus/analysis/fragments.hpp"
 #include "bolus/integrate/predictor_corrector.hpp"
+#include "bolus/physics/solid/plasticity.hpp"
 #include "bolus/physics/time_step.hpp"
 
 namespace bolus {
@@ -30,7 +32,7 @@ Shape to_shape(const ShapeConfig& c) {
         case ShapeConfig::Kind::sphere:
             return Sphere{c.center, c.radius};
         case ShapeConfig::Kind::cylinder:
-            return Cylinder{c.center, c.axis, c.radius, c.length};
+            return Cylinder{c.center, c.axis, c.radius, c.length, c.inner_radius};
         case ShapeConfig::Kind::ellipsoid:
             return Ellipsoid{c.center, c.radii};
         case ShapeConfig::Kind::torus:
@@ -39,6 +41,18 @@ Shape to_shape(const ShapeConfig& c) {
             break;
     }
     throw std::logic_error("to_shape: a mesh is not a primitive");
+}
+
+// Whether p lies inside the region (meshes loaded once by the caller).
+bool region_contains(const ShapeConfig& region, const TriangleMesh* mesh, const Vec3& p) {
+    if (region.kind == ShapeConfig::Kind::mesh) return inside(*mesh, p);
+    return contains(to_shape(region), p);
+}
+
+TriangleMesh region_mesh(const ShapeConfig& region) {
+    TriangleMesh mesh = load_mesh(region.mesh_file, region.mesh_scale);
+    transform(mesh, 1.0, region.mesh_translate);
+    return mesh;
 }
 
 std::vector<Vec3> fill_region(const ShapeConfig& region, double dx) {
@@ -53,11 +67,22 @@ std::vector<Vec3> fill_region(const ShapeConfig& region, double dx) {
 }  // namespace
 
 void compute_pressure(const ParticleStore& store, const ParticleFields& f,
-                      const std::vector<ParticleBody>& bodies, std::span<const double> density,
+                      const std::vector<ParticleBody>& bodies,
+                      const std::vector<SolidMaterial>& materials, std::span<const double> density,
                       std::span<double> pressure) {
     const auto body = store[f.body];
+    if (!f.material.valid()) {
+        parallel_for(density.size(), [&](std::size_t i) {
+            pressure[i] = tait_pressure(density[i], bodies[body[i]].eos);
+        });
+        return;
+    }
+    const auto material = store[f.material];
     parallel_for(density.size(), [&](std::size_t i) {
-        pressure[i] = tait_pressure(density[i], bodies[body[i]].eos);
+        const std::int32_t m = material[i];
+        pressure[i] = m < 0 ? tait_pressure(density[i], bodies[body[i]].eos)
+                            : solid_pressure(density[i], materials[m].density,
+                                             materials[m].sound_speed());  // eq. 7
     });
 }
 
@@ -85,8 +110,15 @@ Simulation::Simulation(SceneConfig scene) : scene_(std::move(scene)) {
     f_.id = store_.add<std::int32_t>({"id", "1", "particle number at the start, for tracking"});
     f_.body = store_.add<std::int32_t>({"body", "1", "index of the particle's body"});
 
+    materials_ = s.materials;
+    if (!s.solids.empty()) declare_solid_fields();
     build_walls();
     fill_bodies();
+    fill_solids();
+    if (store_.size() == 0)
+        throw InputError(fmt::format("{}: the scene has no particles: add a [[fluid]] or a "
+                                     "[[solid]]",
+                                     s.source_file));
 
     settings_.kernel = s.kernel;
     settings_.h = h_;
@@ -98,12 +130,21 @@ Simulation::Simulation(SceneConfig scene) : scene_(std::move(scene)) {
     settings_.density_diffusion = s.density_diffusion;
     settings_.xsph = s.xsph;
     settings_.box = box_;
+    settings_.artificial_viscosity = s.artificial_viscosity;
+    settings_.artificial_stress = s.artificial_stress;
+    settings_.gradient_correction = s.gradient_correction;
+    if (has_solids()) {
+        for (const SolidMaterial& m : materials_)
+            solid_view_.materials.push_back({m.sound_speed(), m.shear_modulus});
+    }
 
     // The first evaluation, at t = 0, gives the rates the first prediction uses.
     rebuild_lists();
     walls_.move_vertices(0);
     walls_.update_samples(active_samples_);
-    evaluate(store_[f_.position], store_[f_.velocity], store_[f_.density]);
+    evaluate(store_[f_.position], store_[f_.velocity], store_[f_.density],
+             has_solids() ? std::span<const Mat3>(store_[f_.deviatoric_stress])
+                          : std::span<const Mat3>());
     remember_rates();  // no earlier evaluation: the first prediction uses these rates as they are
     dt_ = next_time_step();
 }
@@ -196,11 +237,115 @@ void Simulation::fill_bodies() {
             b[i] = body;
         }
     }
+}
+
+void Simulation::declare_solid_fields() {
+    f_.material = store_.add<std::int32_t>(
+        {"material", "1", "index of the particle's solid material, -1 for fluid"}, -1);
+    f_.deviatoric_stress =
+        store_.add<Mat3>({"deviatoric_stress", "Pa", "deviatoric stress S (eqs. 9-10)"});
+    f_.stress_rate = store_.add<Mat3>({"stress_rate", "Pa/s", "dS/dt (eq. 10)", false});
+    f_.previous_stress_rate = store_.add<Mat3>(
+        {"previous_stress_rate", "Pa/s", "the evaluation before (for the predictor)", false});
+    f_.plastic_strain = store_.add<double>(
+        {"plastic_strain", "1", "accumulated von Mises plastic strain (eq. 15)"});
+    f_.yield_stress =
+        store_.add<double>({"yield_stress", "Pa", "current yield stress (eq. 16)", false});
+    f_.damage = store_.add<double>({"damage", "1", "Grady-Kipp damage D in [0, 1] (eq. 19)"});
+    f_.active_flaws =
+        store_.add<std::int32_t>({"active_flaws", "1", "flaws active at the last step (eq. 21)"});
+    f_.von_mises = store_.add<double>(
+        {"von_mises", "Pa", "von Mises stress sqrt(3/2 S:S) (output frames)", true, false});
+    f_.principal_stress = store_.add<Vec3>(
+        {"principal_stress", "Pa", "principal stresses, ascending, tension positive (output "
+         "frames)", true, false});
+    f_.fragment = store_.add<std::int32_t>(
+        {"fragment", "1", "fragment number, 0 the largest; -1 fluid or dust (output frames)",
+         true, false}, -1);
+    f_.clamped =
+        store_.add<std::int32_t>({"clamped", "1", "1 for a particle held fixed", false});
+}
+
+void Simulation::fill_solids() {
+    const SceneConfig& s = scene_;
+    const double dx = s.spacing, volume = dx * dx * dx;
+    auto material_index = [&](const std::string& name) {
+        for (std::size_t m = 0; m < materials_.size(); ++m)
+            if (materials_[m].name == name) return static_cast<std::int32_t>(m);
+        throw std::logic_error("fill_solids: unknown material " + name);  // the schema checks
+    };
+    for (const SolidConfig& solid : s.solids) {
+        const std::vector<Vec3> points = clear_of_walls(fill_region(solid.region, dx));
+        if (points.empty())
+            throw InputError(fmt::format(
+                "{}: solid '{}': its region holds no lattice point at spacing {} m (is the region "
+                "smaller than the spacing?)",
+                s.source_file, solid.name, dx));
+        const std::int32_t body = static_cast<std::int32_t>(bodies_.size());
+        const std::int32_t main = material_index(solid.material);
+        bodies_.push_back({solid.name, TaitParams{}, 0.0, main});
+        // Each point's material: the body's, unless a later inclusion contains it.
+        std::vector<std::int32_t> point_material(points.size(), main);
+        for (const InclusionConfig& inc : solid.inclusions) {
+            const std::int32_t m = material_index(inc.material);
+            TriangleMesh mesh;
+            if (inc.region.kind == ShapeConfig::Kind::mesh) mesh = region_mesh(inc.region);
+            parallel_for(points.size(), [&](std::size_t k) {
+                if (region_contains(inc.region, &mesh, points[k])) point_material[k] = m;
+            });
+        }
+        std::vector<std::int32_t> clamped(points.size(), 0);
+        for (const ShapeConfig& clamp : solid.clamps) {
+            TriangleMesh mesh;
+            if (clamp.kind == ShapeConfig::Kind::mesh) mesh = region_mesh(clamp);
+            parallel_for(points.size(), [&](std::size_t k) {
+                if (region_contains(clamp, &mesh, points[k])) clamped[k] = 1;
+            });
+        }
+        const std::size_t first = store_.append(points.size());
+        auto x = store_[f_.position];
+        auto v = store_[f_.velocity];
+        auto rho = store_[f_.density];
+        auto m = store_[f_.mass];
+        auto rho0 = store_[f_.rest_density];
+        auto id = store_[f_.id];
+        auto b = store_[f_.body];
+        auto mat = store_[f_.material];
+        auto yield = store_[f_.yield_stress];
+        auto clamp_flag = store_[f_.clamped];
+        for (std::size_t k = 0; k < points.size(); ++k) {
+            const std::size_t i = first + k;
+            const SolidMaterial& sm = materials_[point_material[k]];
+            x[i] = points[k];
+            v[i] = solid.initial_velocity + cross(solid.angular_velocity, points[k] - solid.rotation_center);
+            if (clamped[k]) v[i] = Vec3{};
+            rho[i] = sm.density;
+            m[i] = sm.density * volume;
+            rho0[i] = sm.density;
+            id[i] = static_cast<std::int32_t>(i);
+            b[i] = body;
+            mat[i] = point_material[k];
+            yield[i] = sm.yield_stress;
+            clamp_flag[i] = clamped[k];
+        }
+        // Flaws for each brittle material of the body, over that material's volume.
+        for (std::size_t mi = 0; mi < materials_.size(); ++mi) {
+            const SolidMaterial& sm = materials_[mi];
+            if (!sm.brittle()) continue;
+            std::vector<std::uint32_t> ids;
+            for (std::size_t k = 0; k < points.size(); ++k)
+                if (point_material[k] == static_cast<std::int32_t>(mi))
+                    ids.push_back(static_cast<std::uint32_t>(first + k));
+            flaws_.add_group(ids, static_cast<double>(ids.size()) * volume, sm.flaw_density,
+                             sm.weibull_modulus, solid.seed * 1000003u + mi);
+        }
+    }
+    flaws_.finish(store_.size());
     for (const Vec3& p : store_[f_.position]) {
         for (int a = 0; a < 3; ++a)
             if (p[a] < s.domain_min[a] || p[a] > s.domain_max[a])
                 throw InputError(
-                    fmt::format("{}: a fluid particle at ({:.4g}, {:.4g}, {:.4g}) m lies outside "
+                    fmt::format("{}: a particle at ({:.4g}, {:.4g}, {:.4g}) m lies outside "
                                 "simulation.domain_min/domain_max; enlarge the domain",
                                 s.source_file, p.x, p.y, p.z));
     }
@@ -338,10 +483,17 @@ void Simulation::pack_active_samples() {
 }
 
 void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
-                          std::span<const double> rho) {
+                          std::span<const double> rho, std::span<const Mat3> stress) {
     const std::size_t n = store_.size();
     half_pressure_.resize(n);
-    compute_pressure(store_, f_, bodies_, rho, half_pressure_);
+    compute_pressure(store_, f_, bodies_, materials_, rho, half_pressure_);
+    if (has_solids()) {
+        solid_view_.material = store_[f_.material];
+        solid_view_.body = store_[f_.body];
+        solid_view_.deviatoric_stress = stress;
+        solid_view_.damage = store_[f_.damage];
+        rates_.stress_rate = store_[f_.stress_rate];
+    }
     const std::span<const double> pressure = half_pressure_;
     pack_active_samples();
     const ParticleView view{
@@ -350,7 +502,16 @@ void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
     rates_.density_rate = store_[f_.density_rate];
     if (scene_.xsph > 0) xsph_drift_.assign(n, Vec3{});
     rates_.xsph_drift = xsph_drift_;
-    evaluate_rates(view, pairs_, wall_view_, wall_pairs_, settings_, rates_, workspace_);
+    evaluate_rates(view, solid_view_, pairs_, wall_view_, wall_pairs_, settings_, rates_,
+                   workspace_);
+    if (has_solids()) {
+        // Clamped particles feel no force.
+        const auto clamped = store_[f_.clamped];
+        const auto a = store_[f_.acceleration];
+        parallel_for(n, [&](std::size_t i) {
+            if (clamped[i]) a[i] = Vec3{};
+        });
+    }
 }
 
 void Simulation::step() {
@@ -369,12 +530,34 @@ void Simulation::step() {
                                 store_[f_.previous_acceleration],
                                 store_[f_.previous_density_rate]};
     predict_half_step(state, {half_position_, half_velocity_, half_density_}, dt);
+    if (has_solids()) {
+        half_stress_.resize(n);
+        predict_half_step<Mat3>(store_[f_.deviatoric_stress], store_[f_.stress_rate],
+                                store_[f_.previous_stress_rate], half_stress_, dt);
+        // The half-step stress stays on the yield surface too (no plastic strain is booked).
+        const auto material = store_[f_.material];
+        const auto yield = store_[f_.yield_stress];
+        parallel_for(n, [&](std::size_t i) {
+            const std::int32_t m = material[i];
+            if (m < 0 || !materials_[m].plastic()) return;
+            half_stress_[i] = to_mat3(radial_return(symmetric_part(half_stress_[i]), yield[i],
+                                                    materials_[m].shear_modulus,
+                                                    materials_[m].hardening)
+                                          .stress);
+        });
+        hold_clamped(half_velocity_);
+    }
     remember_rates();
     walls_.move_vertices(time_ + 0.5 * dt);
     walls_.update_samples(active_samples_);
-    evaluate(half_position_, half_velocity_, half_density_);
+    evaluate(half_position_, half_velocity_, half_density_, half_stress_);
     correct_full_step(
         state, dt, scene_.xsph > 0 ? std::span<const Vec3>(xsph_drift_) : std::span<const Vec3>());
+    if (has_solids()) {
+        correct_full_step<Mat3>(store_[f_.deviatoric_stress], store_[f_.stress_rate], dt);
+        update_plasticity_and_damage(dt);
+        hold_clamped(store_[f_.velocity]);
+    }
     time_ += dt;
     ++step_;
     if (time_ < scene_.settle_time) {
@@ -384,7 +567,7 @@ void Simulation::step() {
         parallel_for(n, [&](std::size_t i) { v[i] *= factor; });
     }
     walls_.move_vertices(time_);
-    compute_pressure(store_, f_, bodies_, store_[f_.density], store_[f_.pressure]);
+    compute_pressure(store_, f_, bodies_, materials_, store_[f_.density], store_[f_.pressure]);
     check_state();
     dt_ = next_time_step();
     if (dt_ < scene_.min_time_step) {
@@ -406,6 +589,96 @@ void Simulation::remember_rates() {
     const auto d = store_[f_.density_rate];
     std::copy(a.begin(), a.end(), store_[f_.previous_acceleration].begin());
     std::copy(d.begin(), d.end(), store_[f_.previous_density_rate].begin());
+    if (has_solids()) {
+        const auto r = store_[f_.stress_rate];
+        std::copy(r.begin(), r.end(), store_[f_.previous_stress_rate].begin());
+    }
+}
+
+void Simulation::hold_clamped(std::span<Vec3> velocity) {
+    const auto clamped = store_[f_.clamped];
+    parallel_for(velocity.size(), [&](std::size_t i) {
+        if (clamped[i]) velocity[i] = Vec3{};
+    });
+}
+
+void Simulation::update_plasticity_and_damage(double dt) {
+    const auto material = store_[f_.material];
+    const auto S = store_[f_.deviatoric_stress];
+    const auto eps_p = store_[f_.plastic_strain];
+    const auto yield = store_[f_.yield_stress];
+    const auto damage = store_[f_.damage];
+    const auto active = store_[f_.active_flaws];
+    const auto rho = store_[f_.density];
+    const auto id = store_[f_.id];
+    parallel_for(S.size(), [&](std::size_t i) {
+        const std::int32_t mi = material[i];
+        if (mi < 0) return;
+        const SolidMaterial& m = materials_[mi];
+        if (m.plastic()) {  // eqs. 14-18 on the trial stress of the corrector
+            const RadialReturn rr =
+                radial_return(symmetric_part(S[i]), yield[i], m.shear_modulus, m.hardening);
+            S[i] = to_mat3(rr.stress);
+            eps_p[i] += rr.plastic_strain_increment;
+            yield[i] = rr.yield_stress;
+        }
+        if (m.brittle() && damage[i] < 1) {  // eqs. 19-22 with the undamaged stress
+            const double p = solid_pressure(rho[i], m.density, m.sound_speed());
+            const SymTensor3 sigma = total_stress(p, symmetric_part(S[i]));
+            if (largest_eigenvalue_bound(sigma) <= 0) {
+                active[i] = 0;
+                return;
+            }
+            const double strain = effective_tensile_strain(principal(sigma).value[2],
+                                                           m.bulk_modulus, m.shear_modulus);
+            const auto pid = static_cast<std::uint32_t>(id[i]);
+            active[i] = flaws_.active(pid, strain);
+            damage[i] = grow_damage(damage[i], strain, m.damage_alpha(), m.weibull_modulus,
+                                    active[i], flaws_.total(pid), dt);
+        }
+    });
+}
+
+Simulation::FragmentReport Simulation::update_derived_fields() {
+    FragmentReport report;
+    if (!has_solids()) return report;
+    const std::size_t n = store_.size();
+    const auto material = store_[f_.material];
+    const auto S = store_[f_.deviatoric_stress];
+    const auto pressure = store_[f_.pressure];
+    const auto damage = store_[f_.damage];
+    const auto vm = store_[f_.von_mises];
+    const auto principal_stress = store_[f_.principal_stress];
+    parallel_for(n, [&](std::size_t i) {
+        if (material[i] < 0) {
+            vm[i] = 0;
+            principal_stress[i] = Vec3{-pressure[i], -pressure[i], -pressure[i]};
+            return;
+        }
+        const SymTensor3 s = symmetric_part(S[i]);
+        vm[i] = von_mises(s);
+        const Principal p = principal(damaged_stress(total_stress(pressure[i], s), damage[i]));
+        principal_stress[i] = Vec3{p.value[0], p.value[1], p.value[2]};
+    });
+    // Fragments over the current lists (built with radius support + skin, re-checked).
+    std::vector<std::uint8_t> is_solid(n);
+    std::vector<double> volume(n);
+    const auto m = store_[f_.mass];
+    const auto rho = store_[f_.density];
+    for (std::size_t i = 0; i < n; ++i) {
+        is_solid[i] = material[i] >= 0;
+        volume[i] = m[i] / rho[i];
+    }
+    const FragmentInput in{store_[f_.position], store_[f_.body], damage, volume, is_solid};
+    const FragmentSummary f =
+        label_fragments(in, pairs_, support_, box_,
+                        static_cast<std::size_t>(scene_.fragment_min_particles), store_[f_.fragment]);
+    report.count = f.count;
+    report.largest_fraction = f.largest_fraction;
+    report.dust_volume = f.dust_volume;
+    report.solid_volume = f.solid_volume;
+    report.volumes = f.volumes;
+    return report;
 }
 
 double Simulation::next_time_step() const {
@@ -421,8 +694,22 @@ double Simulation::next_time_step() const {
         const double force = force_step(h, norm(a[i]));
         return 1.0 / std::min(viscous, force);
     });
-    double dt = inverse > 0 ? 1.0 / inverse : courant * h / c;
-    if (walls_.size() > 0) dt = std::min(dt, penalty_time_step(settings_.penalty));
+    double dt = inverse > 0 && !scene_.fluids.empty() ? 1.0 / inverse : 1e300;
+    if (scene_.fluids.empty() && !has_solids()) dt = courant * h / c;
+    double penalty_strength = settings_.penalty.strength;
+    if (has_solids()) {
+        // eq. 13 at the fastest solid's sound speed, whose penalty is also the stiffest.
+        double c_solid = 0;
+        for (const SolidMaterial& m : materials_) c_solid = std::max(c_solid, m.sound_speed());
+        dt = std::min(dt, scene_.solid_courant * h / c_solid);
+        penalty_strength = std::max(penalty_strength, settings_.penalty.strength * c_solid *
+                                                          c_solid / (c * c));
+    }
+    if (walls_.size() > 0) {
+        PenaltyParams p = settings_.penalty;
+        p.strength = penalty_strength;
+        dt = std::min(dt, penalty_time_step(p));
+    }
     return dt;
 }
 
@@ -472,6 +759,30 @@ double Simulation::max_speed() const {
     return std::sqrt(parallel_max(v.size(), 0.0, [&](std::size_t i) { return norm2(v[i]); }));
 }
 
+double Simulation::elastic_energy() const {
+    if (!has_solids()) return 0;
+    const auto material = store_[f_.material];
+    const auto S = store_[f_.deviatoric_stress];
+    const auto p = store_[f_.pressure];
+    const auto m = store_[f_.mass];
+    const auto rho = store_[f_.density];
+    return parallel_sum(material.size(), [&](std::size_t i) {
+        const std::int32_t mi = material[i];
+        if (mi < 0) return 0.0;
+        return m[i] / rho[i] * elastic_energy_density(p[i], symmetric_part(S[i]),
+                                                      materials_[mi].bulk_modulus,
+                                                      materials_[mi].shear_modulus);
+    });
+}
+
+Vec3 Simulation::momentum() const {
+    const auto v = store_[f_.velocity];
+    const auto m = store_[f_.mass];
+    Vec3 total{};
+    for (std::size_t i = 0; i < v.size(); ++i) total += m[i] * v[i];
+    return total;
+}
+
 double Simulation::total_mass() const {
     double total = 0;
     for (double m : store_[f_.mass]) total += m;
@@ -485,9 +796,10 @@ std::size_t Simulation::bytes_per_particle() const {
     auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     std::size_t scratch = bytes(half_position_) + bytes(half_velocity_) + bytes(half_density_) +
                           bytes(half_pressure_) + bytes(position_at_build_) + bytes(xsph_drift_) +
-                          bytes(workspace_.state);
+                          bytes(workspace_.state) + bytes(workspace_.solid) + bytes(half_stress_);
     for (const auto& a : workspace_.sums)
-        scratch += bytes(a.acceleration) + bytes(a.density_rate) + bytes(a.drift);
+        scratch += bytes(a.acceleration) + bytes(a.density_rate) + bytes(a.drift) +
+                   bytes(a.velocity_gradient);
     return store_.bytes_per_particle() + (scratch + pairs_.bytes() + wall_pairs_.bytes()) / n;
 }
 

@@ -15,6 +15,8 @@
 #include "bolus/neighbours/neighbour_list.hpp"
 #include "bolus/particles/particle_store.hpp"
 #include "bolus/physics/rates.hpp"
+#include "bolus/physics/solid/flaws.hpp"
+#include "bolus/physics/solid/material.hpp"
 #include "bolus/physics/tait.hpp"
 #include "bolus/scene/scene_config.hpp"
 #include "bolus/sim/walls.hpp"
@@ -27,13 +29,20 @@ struct ParticleFields {
     FieldId<double> density, density_rate, previous_density_rate, pressure, mass, viscosity,
         rest_density;
     FieldId<std::int32_t> id, body;
+    // Solids (declared only when the scene has solid bodies).
+    FieldId<std::int32_t> material, active_flaws, fragment, clamped;
+    FieldId<Mat3> deviatoric_stress, stress_rate, previous_stress_rate;
+    FieldId<double> plastic_strain, yield_stress, damage, von_mises;
+    FieldId<Vec3> principal_stress;
 };
 
-// A body of particles (one fluid region); its index is the particle field `body`.
+// A body of particles (a fluid region or a solid); its index is the particle field `body`.
 struct ParticleBody {
     std::string name;
-    TaitParams eos;
-    double viscosity;
+    TaitParams eos;     // fluid
+    double viscosity;   // fluid
+    int material = -1;  // solid: the body's main material (inclusions may differ)
+    bool solid() const { return material >= 0; }
 };
 
 class Simulation {
@@ -54,12 +63,27 @@ class Simulation {
     const ParticleStore& particles() const { return store_; }
     const ParticleFields& fields() const { return f_; }
     const std::vector<ParticleBody>& bodies() const { return bodies_; }
+    const std::vector<SolidMaterial>& materials() const { return materials_; }
+    bool has_solids() const { return f_.material.valid(); }
+    const FlawTable& flaws() const { return flaws_; }
+    // Fills the derived solid fields (von Mises stress, principal stresses, fragment labels)
+    // for output; returns the fragments' summary.
+    struct FragmentReport {
+        std::size_t count = 0;
+        double largest_fraction = 0, dust_volume = 0, solid_volume = 0;
+        std::vector<double> volumes;
+    };
+    FragmentReport update_derived_fields();
     const Walls& walls() const { return walls_; }
     // Reaction force and torque (about each body's torque point) of the last evaluation.
     const std::vector<Vec3>& wall_force() const { return rates_.wall_force; }
     const std::vector<Vec3>& wall_torque() const { return rates_.wall_torque; }
 
     double kinetic_energy() const;
+    // Linear elastic energy of the solids, sum V (P^2 / 2K + S:S / 4G).
+    double elastic_energy() const;
+    // Total momentum sum m v.
+    Vec3 momentum() const;
     double max_speed() const;
     double total_mass() const;
     std::size_t neighbour_rebuilds() const { return rebuilds_; }
@@ -76,6 +100,11 @@ class Simulation {
 
   private:
     void fill_bodies();
+    void fill_solids();
+    void declare_solid_fields();
+    // After the corrector: radial return (eqs. 14-18) and damage growth (eqs. 19-22).
+    void update_plasticity_and_damage(double dt);
+    void hold_clamped(std::span<Vec3> velocity);
     std::vector<Vec3> clear_of_walls(std::vector<Vec3> points) const;
     // Wall samples lie at most 0.87 of this apart (geometry/surface_sampling.hpp): close
     // enough for the penalty's tangential weight of smoothing length dx to sum to 1.
@@ -84,7 +113,8 @@ class Simulation {
     bool lists_need_rebuild() const;
     void rebuild_lists();
     // Rates at the given state (the walls must already be where that state's time puts them).
-    void evaluate(std::span<const Vec3> x, std::span<const Vec3> v, std::span<const double> rho);
+    void evaluate(std::span<const Vec3> x, std::span<const Vec3> v, std::span<const double> rho,
+                  std::span<const Mat3> stress);
     void remember_rates();
     double next_time_step() const;
     void check_state() const;
@@ -94,6 +124,8 @@ class Simulation {
     ParticleStore store_;
     ParticleFields f_;
     std::vector<ParticleBody> bodies_;
+    std::vector<SolidMaterial> materials_;
+    FlawTable flaws_;
     Walls walls_;
 
     double h_ = 0, sound_speed_ = 0, support_ = 0, skin_ = 0;
@@ -110,6 +142,8 @@ class Simulation {
     // Half-step state and scratch, not fields: they live within one step.
     std::vector<Vec3> half_position_, half_velocity_, xsph_drift_;
     std::vector<double> half_density_, half_pressure_;
+    std::vector<Mat3> half_stress_;
+    SolidView solid_view_;
     // The active wall samples' state, in wall-list numbering (see rebuild_lists).
     struct PackedSamples {
         std::vector<Vec3> position, velocity, normal;
@@ -127,8 +161,10 @@ class Simulation {
 };
 
 // Builds the reference pressure P(rho) for every particle (Tait, eq. 3).
+// (and the linear solid EOS, eq. 7, for solid particles).
 void compute_pressure(const ParticleStore& store, const ParticleFields& f,
-                      const std::vector<ParticleBody>& bodies, std::span<const double> density,
+                      const std::vector<ParticleBody>& bodies,
+                      const std::vector<SolidMaterial>& materials, std::span<const double> density,
                       std::span<double> pressure);
 
 }  // namespace bolus
