@@ -100,3 +100,43 @@ TEST(Runner, ResumeWithoutCheckpointIsAnInputError) {
     EXPECT_THROW(resume_run(dir, RunOptions{}), InputError);
     fs::remove_all(dir);
 }
+
+// A solid scene (gummy with a brittle candy core under a platen) resumed from a checkpoint
+// ends bitwise identical to the uninterrupted run: the stress, plastic strain and damage fields
+// are checkpointed, the flaws are drawn again from the same seed.
+TEST(Runner, SolidSceneResumesBitwiseAndReportsSolidProbes) {
+    const SceneSource source = read_scene_source(
+        "gummy-squeeze", {"simulation.spacing=0.001", "output.checkpoint_every_steps=20",
+                          "simulation.output_interval=0.0001"});
+    RunOptions whole;
+    whole.out_dir = fresh_dir("solid_whole");
+    whole.quiet = true;
+    whole.end_time = 0.0003;
+    run_scene(source, whole);
+    RunOptions part = whole;
+    part.out_dir = fresh_dir("solid_part");
+    part.stop_after_steps = 30;
+    run_scene(source, part);
+    RunOptions rest;
+    rest.quiet = true;
+    EXPECT_TRUE(resume_run(part.out_dir, rest).finished);
+    auto last = [](const fs::path& dir) {
+        fs::path best;
+        for (const auto& e : fs::directory_iterator(dir / "checkpoints"))
+            if (best.empty() || e.path() > best) best = e.path();
+        return best;
+    };
+    EXPECT_EQ(read(last(whole.out_dir)), read(last(part.out_dir)));
+    const std::string probes = read(whole.out_dir / "probes.csv");
+    EXPECT_EQ(probes, read(part.out_dir / "probes.csv"));
+    for (const char* column :
+         {"platen_Fz", "elastic_energy", "fragments", "largest_fragment_fraction",
+          "gummy_von_mises_max", "gummy_plastic_strain_mean", "mid_slab_damage_max"})
+        EXPECT_NE(probes.find(column), std::string::npos) << column;
+    const std::string frame = read(whole.out_dir / "frames" / "particles_000001.vtu");
+    for (const char* field : {"deviatoric_stress", "von_mises", "principal_stress",
+                              "plastic_strain", "damage", "active_flaws", "fragment", "material"})
+        EXPECT_NE(frame.find(std::string("Name=\"") + field + "\""), std::string::npos) << field;
+    fs::remove_all(whole.out_dir);
+    fs::remove_all(part.out_dir);
+}

@@ -14,8 +14,8 @@ namespace bolus {
 namespace {
 
 TEST(SceneBuiltin, TheShippedScenesAreEmbedded) {
-    const std::vector<std::string> expected{"couette", "dam-break", "hydrostatic", "poiseuille",
-                                            "sloshing-paddle"};
+    const std::vector<std::string> expected{"couette", "dam-break", "gummy-squeeze",
+                                            "hydrostatic", "poiseuille", "sloshing-paddle"};
     const auto names = builtin_scene_names();
     for (const auto& name : expected) {
         EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
@@ -30,9 +30,14 @@ TEST(SceneBuiltin, EveryBuiltinSceneLoadsAndIsLaptopSized) {
         const SceneConfig c = load_scene(name);
         EXPECT_EQ(c.name, name);
         EXPECT_EQ(c.source_file, "builtin:" + name);
-        EXPECT_FALSE(c.fluids.empty());
+        EXPECT_FALSE(c.fluids.empty() && c.solids.empty());
         EXPECT_FALSE(c.walls.empty());
         double particles = 0;
+        for (const auto& s : c.solids) {  // a cylinder's volume over dx^3
+            ASSERT_EQ(s.region.kind, ShapeConfig::Kind::cylinder);
+            particles += std::acos(-1.0) * s.region.radius * s.region.radius * s.region.length /
+                         std::pow(c.spacing, 3);
+        }
         for (const auto& f : c.fluids) {
             ASSERT_EQ(f.region.kind, ShapeConfig::Kind::box);
             const Vec3 size = f.region.max - f.region.min;
@@ -46,6 +51,21 @@ TEST(SceneBuiltin, EveryBuiltinSceneLoadsAndIsLaptopSized) {
         EXPECT_LT(particles, 60000);
         EXPECT_GT(particles, 1000);
     }
+}
+
+TEST(SceneBuiltin, GummySqueezeHasTwoMaterialsAndAProbeRegion) {
+    const SceneConfig c = load_scene("gummy-squeeze");
+    ASSERT_EQ(c.materials.size(), 2u);
+    EXPECT_TRUE(c.materials[0].plastic());
+    EXPECT_FALSE(c.materials[0].brittle());
+    EXPECT_TRUE(c.materials[1].brittle());
+    EXPECT_NEAR(c.materials[1].damage_alpha(), 8 * std::acos(-1.0) * std::pow(45.0, 3) * 1e26 / 1320,
+                1e20);
+    ASSERT_EQ(c.solids.size(), 1u);
+    ASSERT_EQ(c.solids[0].inclusions.size(), 1u);
+    EXPECT_EQ(c.solids[0].inclusions[0].material, "candy");
+    ASSERT_EQ(c.probe_regions.size(), 1u);
+    EXPECT_EQ(c.walls[1].motion.translation[2].rate, -0.1);
 }
 
 TEST(SceneBuiltin, DamBreakValues) {

@@ -6,7 +6,7 @@
 namespace bolus {
 
 struct BenchOptions {
-    long long particles = 210000;  // approximate particle count (at least 200,000 in the tank)
+    long long particles = 0;  // approximate particle count; 0: the case's own (fluid 210,000, solid 32,000)
     int steps = 200;               // steps timed (after a few warm-up steps)
 };
 

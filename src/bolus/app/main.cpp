@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     std::string validate_out = "out/validate";
     auto* validate =
         app.add_subcommand("validate", "Run validation cases and compare with references");
-    validate->add_option("group", group, "Group of cases: fluid (default)");
+    validate->add_option("group", group, "Group of cases: fluid (default) or solid");
     validate->add_flag("--full", full, "Full-size cases (slower, tighter)");
     validate->add_option("--out,-o", validate_out, "Folder for the cases' outputs");
     validate->add_option("--threads,-j", threads, "OpenMP threads");
@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
     bolus::BenchOptions bench_options;
     auto* bench = app.add_subcommand(
         "bench", "Throughput benchmark: prints particles, particle-steps/s, bytes per particle");
-    bench->add_option("case", bench_case, "Benchmark case: fluid (default)");
+    bench->add_option("case", bench_case, "Benchmark case: fluid (default) or solid");
     bench->add_option("--particles", bench_options.particles, "Approximate particle count");
     bench->add_option("--steps", bench_options.steps, "Time steps to time");
     bench->add_option("--threads,-j", threads, "OpenMP threads");

@@ -39,11 +39,15 @@ Mat3 corrected_gradient(const Mat3& g, const SymTensor3& M) {
 // The per-particle part of the solid pair terms, once per evaluation: sigma / rho^2 with the
 // damaged tensile part removed, Gray's R, the contact pressure and the bond key.
 void prepare_solid_state(const ParticleView& p, const SolidView& sv, const RateSettings& s,
-                         std::vector<RateWorkspace::SolidState>& out) {
+                         std::vector<RateWorkspace::SolidState>& out,
+                         std::vector<SymTensor3>& artificial) {
     out.resize(p.position.size());
+    artificial.resize(p.position.size());
     parallel_for(out.size(), [&](std::size_t i) {
         const double rho = p.density[i], inv_rho2 = 1 / (rho * rho);
         RateWorkspace::SolidState st{};
+        artificial[i] = SymTensor3{};
+        st.volume = p.mass[i] / rho;
         const std::int32_t mat = sv.material[i];
         if (mat < 0) {
             st.stress = SymTensor3::diagonal(-p.pressure[i] * inv_rho2);
@@ -56,7 +60,8 @@ void prepare_solid_state(const ParticleView& p, const SolidView& sv, const RateS
             const SymTensor3 sigma =
                 total_stress(p.pressure[i], symmetric_part(sv.deviatoric_stress[i]));
             st.stress = inv_rho2 * damaged_stress(sigma, D);
-            st.artificial = artificial_stress(st.stress, s.artificial_stress.coefficient);
+            artificial[i] = artificial_stress(st.stress, s.artificial_stress.coefficient);
+            st.tensile = !(artificial[i] == SymTensor3{});
             st.contact = std::max(p.pressure[i], 0.0) * inv_rho2;
             st.bond = D < 1 ? sv.body[i] : -2;
             st.fluid = 0;
@@ -100,30 +105,33 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     });
     std::vector<RateWorkspace::Accumulator>& sums = work.sums;
     sums.resize(threads);
-    if constexpr (Solids) prepare_solid_state(p, sv, s, work.solid);
+    if constexpr (Solids) prepare_solid_state(p, sv, s, work.solid, work.artificial_stress);
     const RateWorkspace::SolidState* const solid = work.solid.data();
+    const SymTensor3* const artificial = work.artificial_stress.data();
     const ArtificialViscosity av = s.artificial_viscosity;
     const bool artificial_stress = s.artificial_stress.coefficient > 0;
     const int stress_exponent = s.artificial_stress.exponent;
     const double inverse_w_dx = 1 / kernel.value(dx);
     const bool correct_gradient = s.gradient_correction;
+    const double h = s.h;
 
     // A pair with a solid in it (rates.hpp): adds to a_i, a_j and the velocity gradients.
     auto solid_pair = [&](const RateWorkspace::SolidState& ti,
                           const RateWorkspace::SolidState& tj,
                           const RateWorkspace::PairState& si, const RateWorkspace::PairState& sj,
+                          std::uint32_t i, std::uint32_t j,
                           const Vec3& r, double r2, double F, const Vec3& vij, double v_dot_r,
                           Vec3& a_i, Vec3& a_j, Mat3& grad_i, Mat3& grad_j, SymTensor3& moment_i,
                           SymTensor3& moment_j) {
         if (ti.bond == tj.bond && ti.bond >= 0) {
             // Bonded: eq. 6 with Gray's artificial stress and Monaghan's viscosity.
             SymTensor3 T = ti.stress + tj.stress;
-            if (artificial_stress) {
+            if (artificial_stress && (ti.tensile | tj.tensile)) {
                 const double f = artificial_stress_factor(kernel.value(std::sqrt(r2)),
                                                           inverse_w_dx, stress_exponent);
-                T += f * (ti.artificial + tj.artificial);
+                T += f * (artificial[i] + artificial[j]);
             }
-            const double pi = monaghan_viscosity(v_dot_r, r2, eta2, s.h,
+            const double pi = monaghan_viscosity(v_dot_r, r2, eta2, h,
                                                  0.5 * (ti.sound_speed + tj.sound_speed),
                                                  0.5 * (si.rho + sj.rho), av);
             const Vec3 push = F * (T * r - pi * r);  // (T - Pi I) . grad_a W
@@ -131,7 +139,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
             a_j -= si.m * push;
             // eqs. 11-12: grad v_a = -sum_b V_b v_ab (x) grad_a W_ab, the same outer product
             // for b (v_ba (x) grad_b W_ba = v_ab (x) grad_a W_ab).
-            const double wi = -sj.m / sj.rho * F, wj = -si.m / si.rho * F;
+            const double wi = -tj.volume * F, wj = -ti.volume * F;
             for (int x = 0; x < 3; ++x)
                 for (int y = 0; y < 3; ++y) {
                     const double o = vij[x] * r[y];
@@ -150,7 +158,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         // Unbonded: each side pushes with its pressure (tension dropped for solids).
         double bracket = ti.contact + tj.contact;
         if (!ti.fluid && !tj.fluid) {
-            bracket += monaghan_viscosity(v_dot_r, r2, eta2, s.h,
+            bracket += monaghan_viscosity(v_dot_r, r2, eta2, h,
                                           0.5 * (ti.sound_speed + tj.sound_speed),
                                           0.5 * (si.rho + sj.rho), av);
         } else {
@@ -188,6 +196,9 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
             double drho_i = 0;
             Mat3 grad_i{};
             SymTensor3 moment_i{};
+            // A copy: the pair loop's stores cannot then alias it.
+            RateWorkspace::SolidState ti{};
+            if constexpr (Solids) ti = solid[i];
 
             for (const std::uint32_t j : pairs.of(i)) {
                 const RateWorkspace::PairState& sj = state[j];
@@ -210,10 +221,9 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                     drho[j] -= si.m / si.rho * d;
                 }
                 if constexpr (Solids) {
-                    const RateWorkspace::SolidState& ti = solid[i];
                     const RateWorkspace::SolidState& tj = solid[j];
                     if (!(ti.fluid & tj.fluid)) {
-                        solid_pair(ti, tj, si, sj, r, r2, F, vij, v_dot_r, a_i, a[j], grad_i,
+                        solid_pair(ti, tj, si, sj, static_cast<std::uint32_t>(i), j, r, r2, F, vij, v_dot_r, a_i, a[j], grad_i,
                                    grad[j], moment_i, correct_gradient ? moment[j] : no_moment);
                         continue;
                     }
@@ -238,10 +248,10 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
             double wall_viscosity = 2 * si.mu;  // 4 mu mu / (mu + mu)
             PenaltyParams penalty = s.penalty;
             if constexpr (Solids) {
-                if (!solid[i].fluid) {
+                if (!ti.fluid) {
                     // Frictionless contact, the penalty at the solid's own sound speed.
                     wall_viscosity = 0;
-                    const double c = solid[i].sound_speed;
+                    const double c = ti.sound_speed;
                     penalty.strength = s.penalty.strength * (c * c) / (s.sound_speed * s.sound_speed);
                 }
             }

@@ -98,11 +98,12 @@ struct RateWorkspace {
     // What a pair needs of a particle's solid state (all particles when there are solids).
     struct SolidState {
         SymTensor3 stress;      // sigma / rho^2, tension of damaged particles removed
-        SymTensor3 artificial;  // Gray's R_a
         double contact;         // P+ / rho^2 for solids, P / rho^2 for fluid: unbonded pairs
         double sound_speed;
+        double volume;          // m / rho
         std::int32_t bond;      // body of an intact solid particle; -1 fluid, -2 broken
-        std::int32_t fluid;     // 1 for fluid
+        std::int16_t fluid;     // 1 for fluid
+        std::int16_t tensile;   // 1 when its artificial stress is not zero
     };
     // One thread's sums of the symmetric pair terms.
     struct Accumulator {
@@ -114,6 +115,7 @@ struct RateWorkspace {
     };
     std::vector<PairState> state;
     std::vector<SolidState> solid;
+    std::vector<SymTensor3> artificial_stress;  // Gray's R_a, read only for tensile particles
     std::vector<Accumulator> sums;
 };
 

@@ -76,8 +76,14 @@ struct InclusionConfig {
     ShapeConfig region;
 };
 
+// Particles of a solid held to a constant velocity (0: fixed), as in a grip or a clamp.
+struct ClampConfig {
+    ShapeConfig region;
+    Vec3 velocity{0, 0, 0};
+};
+
 // A solid body: a region filled on the lattice, of one material except where an inclusion
-// says otherwise; particles inside a clamp region are held fixed.
+// says otherwise; particles inside a clamp region are held fixed or moved at its velocity.
 struct SolidConfig {
     std::string name = "solid";
     std::string material;  // a SolidMaterial's name
@@ -88,7 +94,7 @@ struct SolidConfig {
     Vec3 rotation_center{0, 0, 0};
     std::uint64_t seed = 1;  // flaw placement of brittle materials
     std::vector<InclusionConfig> inclusions;
-    std::vector<ShapeConfig> clamps;
+    std::vector<ClampConfig> clamps;
 };
 
 // An axis-aligned box over which probes.csv reports solid statistics.

@@ -379,8 +379,14 @@ Table solid_table() {
     t.params.push_back(s::table_list("inclusion", std::move(inclusion))
                            .describe("Parts of another material (later ones win)."));
     Table clamp;
-    clamp.doc = "Particles held fixed at their initial positions.";
+    clamp.doc = "Particles held at a constant velocity (a grip); probes.csv reports the force "
+                "that holds them.";
     clamp.params.push_back(s::table("region", region_table()).describe("The clamped region."));
+    clamp.params.push_back(s::vec3("velocity")
+                               .with_default(Vec3{0, 0, 0})
+                               .with_unit("m/s")
+                               .describe("The velocity the clamped particles move at; 0 holds "
+                                         "them fixed."));
     t.params.push_back(s::table_list("clamp", std::move(clamp)).describe("Clamped parts."));
     return t;
 }
@@ -823,7 +829,8 @@ class Converter {
         so.region = region(*r.table("region"));
         for (const auto& inc : r.table_list("inclusion"))
             so.inclusions.push_back({inc.string("material"), region(*inc.table("region"))});
-        for (const auto& cl : r.table_list("clamp")) so.clamps.push_back(region(*cl.table("region")));
+        for (const auto& cl : r.table_list("clamp"))
+            so.clamps.push_back({region(*cl.table("region")), cl.vec3("velocity")});
         return so;
     }
 

@@ -53,6 +53,8 @@ std::vector<std::string> probe_columns(const Simulation& sim) {
         for (const char* q : {"elastic_energy", "momentum_x", "momentum_y", "momentum_z",
                               "fragments", "largest_fragment_fraction", "dust_volume"})
             c.push_back(q);
+        for (const auto& clamp : sim.clamps())
+            for (const char* q : {"Fx", "Fy", "Fz"}) c.push_back(clamp.name + "_" + q);
         for (const StatGroup& g : stat_groups(sim))
             for (const char* q : {"von_mises_mean", "von_mises_max", "plastic_strain_mean",
                                   "plastic_strain_max", "damage_mean", "damage_max"})
@@ -76,6 +78,7 @@ std::vector<double> probe_row(Simulation& sim) {
         const Vec3 p = sim.momentum();
         row.insert(row.end(), {sim.elastic_energy(), p.x, p.y, p.z, static_cast<double>(fr.count),
                                fr.largest_fraction, fr.dust_volume});
+        for (const auto& c : sim.clamps()) row.insert(row.end(), {c.force.x, c.force.y, c.force.z});
         const ParticleStore& st = sim.particles();
         const ParticleFields& f = sim.fields();
         const std::size_t n = st.size();

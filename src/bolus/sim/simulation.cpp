@@ -263,7 +263,7 @@ void Simulation::declare_solid_fields() {
         {"fragment", "1", "fragment number, 0 the largest; -1 fluid or dust (output frames)",
          true, false}, -1);
     f_.clamped =
-        store_.add<std::int32_t>({"clamped", "1", "1 for a particle held fixed", false});
+        store_.add<std::int32_t>({"clamped", "1", "clamp number + 1 of a held particle, 0 for a free one", false});
 }
 
 void Simulation::fill_solids() {
@@ -295,12 +295,15 @@ void Simulation::fill_solids() {
             });
         }
         std::vector<std::int32_t> clamped(points.size(), 0);
-        for (const ShapeConfig& clamp : solid.clamps) {
+        for (std::size_t c = 0; c < solid.clamps.size(); ++c) {
+            const ClampConfig& clamp = solid.clamps[c];
             TriangleMesh mesh;
-            if (clamp.kind == ShapeConfig::Kind::mesh) mesh = region_mesh(clamp);
+            if (clamp.region.kind == ShapeConfig::Kind::mesh) mesh = region_mesh(clamp.region);
+            const auto number = static_cast<std::int32_t>(clamps_.size() + 1);
             parallel_for(points.size(), [&](std::size_t k) {
-                if (region_contains(clamp, &mesh, points[k])) clamped[k] = 1;
+                if (region_contains(clamp.region, &mesh, points[k])) clamped[k] = number;
             });
+            clamps_.push_back({fmt::format("{}_clamp{}", solid.name, c), clamp.velocity, Vec3{}});
         }
         const std::size_t first = store_.append(points.size());
         auto x = store_[f_.position];
@@ -318,7 +321,7 @@ void Simulation::fill_solids() {
             const SolidMaterial& sm = materials_[point_material[k]];
             x[i] = points[k];
             v[i] = solid.initial_velocity + cross(solid.angular_velocity, points[k] - solid.rotation_center);
-            if (clamped[k]) v[i] = Vec3{};
+            if (clamped[k]) v[i] = clamps_[clamped[k] - 1].velocity;
             rho[i] = sm.density;
             m[i] = sm.density * volume;
             rho0[i] = sm.density;
@@ -505,12 +508,16 @@ void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
     evaluate_rates(view, solid_view_, pairs_, wall_view_, wall_pairs_, settings_, rates_,
                    workspace_);
     if (has_solids()) {
-        // Clamped particles feel no force.
+        // Clamped particles follow their clamp: the force on them is the clamp's load.
         const auto clamped = store_[f_.clamped];
         const auto a = store_[f_.acceleration];
-        parallel_for(n, [&](std::size_t i) {
-            if (clamped[i]) a[i] = Vec3{};
-        });
+        const auto m = store_[f_.mass];
+        for (Clamp& c : clamps_) c.force = Vec3{};
+        for (std::size_t i = 0; i < n; ++i)
+            if (clamped[i]) {
+                clamps_[clamped[i] - 1].force += m[i] * a[i];
+                a[i] = Vec3{};
+            }
     }
 }
 
@@ -598,7 +605,7 @@ void Simulation::remember_rates() {
 void Simulation::hold_clamped(std::span<Vec3> velocity) {
     const auto clamped = store_[f_.clamped];
     parallel_for(velocity.size(), [&](std::size_t i) {
-        if (clamped[i]) velocity[i] = Vec3{};
+        if (clamped[i]) velocity[i] = clamps_[clamped[i] - 1].velocity;
     });
 }
 
@@ -696,21 +703,23 @@ double Simulation::next_time_step() const {
     });
     double dt = inverse > 0 && !scene_.fluids.empty() ? 1.0 / inverse : 1e300;
     if (scene_.fluids.empty() && !has_solids()) dt = courant * h / c;
-    double penalty_strength = settings_.penalty.strength;
     if (has_solids()) {
-        // eq. 13 at the fastest solid's sound speed, whose penalty is also the stiffest.
+        // eq. 13 at the fastest solid's sound speed.
         double c_solid = 0;
         for (const SolidMaterial& m : materials_) c_solid = std::max(c_solid, m.sound_speed());
         dt = std::min(dt, scene_.solid_courant * h / c_solid);
-        penalty_strength = std::max(penalty_strength, settings_.penalty.strength * c_solid *
-                                                          c_solid / (c * c));
     }
-    if (walls_.size() > 0) {
-        PenaltyParams p = settings_.penalty;
-        p.strength = penalty_strength;
-        dt = std::min(dt, penalty_time_step(p));
-    }
+    if (walls_.size() > 0) dt = std::min(dt, penalty_time_step());
     return dt;
+}
+
+double Simulation::penalty_time_step() const {
+    // The stiffest penalty is that of the fastest material (D = strength c^2).
+    PenaltyParams p = settings_.penalty;
+    for (const SolidMaterial& m : materials_)
+        p.strength = std::max(p.strength, settings_.penalty.strength * m.sound_speed() *
+                                              m.sound_speed() / (sound_speed_ * sound_speed_));
+    return bolus::penalty_time_step(p);
 }
 
 void Simulation::check_state() const {

@@ -58,6 +58,8 @@ class Simulation {
     const SceneConfig& scene() const { return scene_; }
     double sound_speed() const { return sound_speed_; }
     double smoothing_length() const { return h_; }
+    // The wall penalty's own step limit, at the stiffest particle's sound speed.
+    double penalty_time_step() const;
 
     ParticleStore& particles() { return store_; }
     const ParticleStore& particles() const { return store_; }
@@ -66,6 +68,14 @@ class Simulation {
     const std::vector<SolidMaterial>& materials() const { return materials_; }
     bool has_solids() const { return f_.material.valid(); }
     const FlawTable& flaws() const { return flaws_; }
+    // Every clamp of every solid, in scene order, with the force the particles' neighbours
+    // exert on it at the last evaluation (the negative is what holds it: a load cell).
+    struct Clamp {
+        std::string name;  // "<solid>_clamp<k>"
+        Vec3 velocity;
+        Vec3 force;
+    };
+    const std::vector<Clamp>& clamps() const { return clamps_; }
     // Fills the derived solid fields (von Mises stress, principal stresses, fragment labels)
     // for output; returns the fragments' summary.
     struct FragmentReport {
@@ -126,6 +136,7 @@ class Simulation {
     std::vector<ParticleBody> bodies_;
     std::vector<SolidMaterial> materials_;
     FlawTable flaws_;
+    std::vector<Clamp> clamps_;
     Walls walls_;
 
     double h_ = 0, sound_speed_ = 0, support_ = 0, skin_ = 0;

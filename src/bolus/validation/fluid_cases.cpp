@@ -453,7 +453,9 @@ std::vector<CaseResult> run_validation(const std::string& group, bool full,
             results.push_back(r);
         return results;
     }
-    throw InputError(fmt::format("bolus validate: unknown group '{}' (groups: fluid)", group));
+    if (group == "solid") return validate_solids(size);
+    throw InputError(
+        fmt::format("bolus validate: unknown group '{}' (groups: fluid, solid)", group));
 }
 
 bool print_validation(const std::vector<CaseResult>& results, std::FILE* out) {

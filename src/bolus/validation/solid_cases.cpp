@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <numbers>
 
 #include "bolus/core/error.hpp"
@@ -146,24 +145,6 @@ CompressionResult validate_compression(CaseSize size, bool plastic) {
                 ++n;
             }
         r.middle_radius = n ? std::sqrt(2 * sum / static_cast<double>(n)) + 0.0 : 0.0;
-        if (std::getenv("DEBUG_LAYERS")) {
-            const auto ep = sim.particles()[sim.fields().plastic_strain];
-            const auto P = sim.particles()[sim.fields().pressure];
-            std::vector<double> r2(64, 0), e(64, 0), pr(64, 0), rmax(64, 0);
-            std::vector<int> cnt(64, 0);
-            for (std::size_t i = 0; i < x.size(); ++i) {
-                int k = std::clamp(static_cast<int>(x[i].z / dx), 0, 63);
-                r2[k] += x[i].x * x[i].x + x[i].y * x[i].y;
-                rmax[k] = std::max(rmax[k], std::sqrt(x[i].x * x[i].x + x[i].y * x[i].y));
-                e[k] += ep[i];
-                pr[k] += P[i];
-                ++cnt[k];
-            }
-            for (int k = 0; k < 64; ++k)
-                if (cnt[k])
-                    fmt::print("layer {:2d} n {:4d} R {:.3f} Rmax {:.3f} eps_p {:.3f} p {:.0f}\n", k, cnt[k],
-                               1e3 * std::sqrt(2 * r2[k] / cnt[k]), 1e3 * rmax[k], e[k] / cnt[k], pr[k] / cnt[k]);
-        }
     }
     r.max_plastic_strain = 0;
     if (plastic)
@@ -186,8 +167,8 @@ RingsResult validate_rubber_rings(CaseSize size, double artificial_stress) {
     s.gravity = {0, 0, 0};
     s.max_speed = speed;
     const double depth = 6 * dx;
-    s.domain_min = {-0.2, -0.1, 0};
-    s.domain_max = {0.2, 0.1, depth};
+    s.domain_min = {-0.4, -0.4, 0};
+    s.domain_max = {0.4, 0.4, depth};
     s.periodic = {false, false, true};
     s.artificial_stress.coefficient = artificial_stress;
     SolidMaterial rubber;
@@ -217,7 +198,12 @@ RingsResult validate_rubber_rings(CaseSize size, double artificial_stress) {
     const double t_end = 1.4e-3;
     double worst_momentum = 0;
     while (sim.time() < t_end) {
-        sim.step();
+        try {
+            sim.step();
+        } catch (const NumericalError& e) {  // without artificial stress the rings may blow up
+            r.failure = e.what();
+            break;
+        }
         worst_momentum = std::max(worst_momentum, norm(sim.momentum()) / p_scale);
         if (sim.step_count() % 200 == 0) {
             const double e = sim.kinetic_energy() + sim.elastic_energy();
@@ -236,6 +222,333 @@ RingsResult validate_rubber_rings(CaseSize size, double artificial_stress) {
     r.particles = sim.particles().size();
     r.steps = sim.step_count();
     return r;
+}
+
+}  // namespace bolus
+
+namespace bolus {
+
+// A brittle bar (the hoop candy's material, MODEL.md experiment 4: K 12.5 MPa, G 5.8 MPa,
+// m 9, C_g 45 m/s) pulled apart by two grips at 0.05 m/s each (strain rate 5 /s).
+BrittleBarResult validate_brittle_bar(CaseSize size, double flaw_density, std::uint64_t seed) {
+    const double dx = size == CaseSize::quick ? 0.5e-3 : 0.25e-3;
+    const double length = 20e-3, side = 4e-3, grip = 3e-3, speed = 0.05;
+    SolidMaterial candy;
+    candy.name = "candy";
+    candy.density = 1200;
+    candy.bulk_modulus = 12.5e6;
+    candy.shear_modulus = 5.8e6;
+    candy.flaw_density = flaw_density;
+    candy.weibull_modulus = 9;
+    candy.crack_speed = 45;
+    SceneConfig s;
+    s.name = "brittle-bar";
+    s.source_file = "validation:brittle-bar";
+    s.spacing = dx;
+    s.gravity = {0, 0, 0};
+    s.max_speed = speed;
+    s.domain_min = {-0.2, -0.2, -0.2};  // room for the chips a fracture throws off
+    s.domain_max = {0.2, 0.2, 0.2};
+    s.materials.push_back(candy);
+    SolidConfig bar;
+    bar.name = "bar";
+    bar.material = "candy";
+    bar.seed = seed;
+    bar.region.kind = ShapeConfig::Kind::box;
+    bar.region.min = {-0.5 * length - grip, -0.5 * side, -0.5 * side};
+    bar.region.max = {0.5 * length + grip, 0.5 * side, 0.5 * side};
+    for (int end : {-1, 1}) {
+        ClampConfig c;
+        c.region.kind = ShapeConfig::Kind::box;
+        c.region.min = {end < 0 ? -length : 0.5 * length, -side, -side};
+        c.region.max = {end < 0 ? -0.5 * length : length, side, side};
+        c.velocity = {end * speed, 0, 0};
+        bar.clamps.push_back(c);
+    }
+    s.solids.push_back(bar);
+    Simulation sim(s);
+    BrittleBarResult r;
+    const double area = side * side;
+    // Until the grips have opened 4 % of the length (beyond the strain of the weakest flaws of
+    // every k tried), or 0.3 ms after the load fell below a tenth of its peak (broken).
+    const double t_end = 0.04 * length / (2 * speed);
+    while (sim.time() < t_end) {
+        sim.step();
+        const double load = -sim.clamps()[1].force.x;  // the bar pulls the right grip back
+        if (load > r.peak_load) {
+            r.peak_load = load;
+            r.peak_time = sim.time();
+        }
+        if (load < 0.1 * r.peak_load && sim.time() > r.peak_time + 3e-4) break;
+    }
+    r.peak_stress = r.peak_load / area;
+    const auto fragments = sim.update_derived_fields();
+    r.fragments = fragments.count;
+    const auto damage = sim.particles()[sim.fields().damage];
+    const auto x = sim.particles()[sim.fields().position];
+    double sum = 0;
+    for (std::size_t i = 0; i < damage.size(); ++i) {
+        r.max_damage = std::max(r.max_damage, damage[i]);
+        sum += damage[i];
+        if (damage[i] >= 1) r.crack_x.push_back(x[i].x);
+    }
+    r.mean_damage = sum / static_cast<double>(damage.size());
+    r.particles = sim.particles().size();
+    r.steps = sim.step_count();
+    return r;
+}
+
+}  // namespace bolus
+
+namespace bolus {
+
+// Gray et al. (2001), sec. 5.1: a plate (L 0.2 m, H 0.02 m, rho 1000, E 2 MPa, nu 0.3975)
+// clamped at one end, started in its first bending mode (kL = 1.875) with the tip at V_f c0.
+// Plane strain (a slab periodic along z), so the thin-plate period uses E / (1 - nu^2).
+PlateResult validate_oscillating_plate(CaseSize size, double vf) {
+    const double L = 0.2, H = 0.02, rho = 1000, E = 2e6, nu = 0.3975;
+    const double dx = H / (size == CaseSize::quick ? 6 : 10);
+    SolidMaterial m;
+    m.name = "plate";
+    m.density = rho;
+    m.bulk_modulus = E / (3 * (1 - 2 * nu));
+    m.shear_modulus = E / (2 * (1 + nu));
+    const double c0 = m.sound_speed();
+    SceneConfig s;
+    s.name = "oscillating-plate";
+    s.source_file = "validation:oscillating-plate";
+    s.spacing = dx;
+    s.gravity = {0, 0, 0};
+    s.max_speed = vf * c0;
+    const double depth = 6 * dx;
+    s.domain_min = {-0.1, -0.2, 0};
+    s.domain_max = {0.4, 0.2, depth};
+    s.periodic = {false, false, true};
+    s.materials.push_back(m);
+    SolidConfig plate;
+    plate.name = "plate";
+    plate.material = "plate";
+    plate.region.kind = ShapeConfig::Kind::box;
+    plate.region.min = {-4 * dx, -0.5 * H, 0};
+    plate.region.max = {L, 0.5 * H, depth};
+    ClampConfig clamp;
+    clamp.region.kind = ShapeConfig::Kind::box;
+    clamp.region.min = {-5 * dx, -H, -1};
+    clamp.region.max = {0, H, 1};
+    plate.clamps.push_back(clamp);
+    s.solids.push_back(plate);
+    Simulation sim(s);
+
+    const double kL = 1.875, k = kL / L;
+    auto mode = [&](double x) {
+        return (std::cos(kL) + std::cosh(kL)) * (std::cosh(k * x) - std::cos(k * x)) +
+               (std::sin(kL) - std::sinh(kL)) * (std::sinh(k * x) - std::sin(k * x));
+    };
+    const auto x0 = sim.particles()[sim.fields().position];
+    const auto v0 = sim.particles()[sim.fields().velocity];
+    const auto id0 = sim.particles()[sim.fields().id];
+    std::vector<char> tip(x0.size(), 0);
+    for (std::size_t i = 0; i < x0.size(); ++i) {
+        if (x0[i].x > 0) v0[i].y = vf * c0 * mode(x0[i].x) / mode(L);
+        tip[id0[i]] = x0[i].x > L - 1.5 * dx;
+    }
+    PlateResult r;
+    const double omega = std::sqrt(E * H * H * std::pow(k, 4) / (12 * rho * (1 - nu * nu)));
+    r.theory_period = 2 * pi / omega;
+    // The tip's mean y; its zero crossings (two a period) give the period.
+    auto tip_y = [&] {
+        const auto x = sim.particles()[sim.fields().position];
+        const auto id = sim.particles()[sim.fields().id];
+        double y = 0;
+        int n = 0;
+        for (std::size_t i = 0; i < x.size(); ++i)
+            if (tip[id[i]]) {
+                y += x[i].y;
+                ++n;
+            }
+        return y / n;
+    };
+    double previous = 0, first = -1, last = -1;
+    int crossings = 0;
+    const double t_end = 2.2 * r.theory_period * 1.3;
+    while (sim.time() < t_end) {
+        sim.step();
+        const double y = tip_y();
+        r.max_amplitude = std::max(r.max_amplitude, std::abs(y));
+        if ((previous > 0 && y <= 0) || (previous < 0 && y >= 0)) {
+            if (first < 0)
+                first = sim.time();
+            else {
+                ++crossings;
+                last = sim.time();
+            }
+        }
+        previous = y;
+    }
+    r.period = crossings > 0 ? 2 * (last - first) / crossings : 0;
+    r.half_periods = crossings;
+    const auto fragments = sim.update_derived_fields();
+    r.fragments = fragments.count;
+    r.particles = sim.particles().size();
+    r.steps = sim.step_count();
+    return r;
+}
+
+namespace {
+
+CaseResult relative(std::string name, std::string quantity, double measured, double reference,
+                    double tolerance_percent, std::string detail) {
+    const double error = reference != 0 ? 100 * std::abs(measured - reference) / std::abs(reference)
+                                        : 1e300;
+    return {std::move(name), std::move(quantity), error, tolerance_percent, "%", std::move(detail)};
+}
+
+// The least-squares slope of y against x.
+double slope(const std::vector<double>& x, const std::vector<double>& y) {
+    const double n = static_cast<double>(x.size());
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        sx += x[i];
+        sy += y[i];
+        sxx += x[i] * x[i];
+        sxy += x[i] * y[i];
+    }
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+}  // namespace
+
+std::vector<CaseResult> plate_cases(CaseSize size) {
+    std::vector<CaseResult> out;
+    for (double vf : {0.05, 0.01}) {
+        const PlateResult p = validate_oscillating_plate(size, vf);
+        out.push_back(relative(
+            "plate", fmt::format("period at V_f = {} vs thin-plate theory", vf), p.period,
+            p.theory_period, vf > 0.02 ? 10 : 5,
+            fmt::format("period {:.4f} s over {} half periods, theory {:.4f} s (E/(1-nu^2)); tip "
+                        "amplitude {:.1f} mm; {} fragment(s); {} particles, {} steps",
+                        p.period, p.half_periods, p.theory_period, 1e3 * p.max_amplitude,
+                        p.fragments, p.particles, p.steps)));
+    }
+    return out;
+}
+
+std::vector<CaseResult> rings_cases(CaseSize size) {
+    std::vector<CaseResult> out;
+    {
+        const RingsResult with = validate_rubber_rings(size, 0.3);
+        const RingsResult without = validate_rubber_rings(size, 0.0);
+        out.push_back({"rings", "pieces after rebound, artificial stress 0.3 (2 wanted)",
+                       std::abs(static_cast<double>(with.fragments) - 2), 0, "pieces",
+                       fmt::format("{} fragments, largest {:.2f} of the volume; mean x velocity "
+                                   "{:.1f} / {:.1f} m/s (started +-50.3); {} particles, {} steps",
+                                   with.fragments, with.largest_fraction, with.left_velocity,
+                                   with.right_velocity, with.particles, with.steps)});
+        out.push_back({"rings", "momentum drift |sum m v| / sum m|v0|", with.momentum_error, 1e-12,
+                       "", "the pair forces are antisymmetric: round-off only"});
+        out.push_back({"rings", "energy change (kinetic + elastic)",
+                       100 * with.worst_energy_error, 2, "%",
+                       fmt::format("final {:+.2f} %, worst {:.2f} %", 100 * with.final_energy_error,
+                                   100 * with.worst_energy_error)});
+        const bool differs = !without.failure.empty() || without.fragments != with.fragments;
+        out.push_back({"rings", "artificial stress matters: pieces without it differ",
+                       differs ? 0.0 : 1.0, 0, "",
+                       without.failure.empty()
+                           ? fmt::format("without artificial stress: {} fragments, largest {:.2f}",
+                                         without.fragments, without.largest_fraction)
+                           : "without artificial stress the run failed: " +
+                                 without.failure.substr(0, without.failure.find('\n'))});
+    }
+    return out;
+}
+
+CaseResult elastic_squeeze_case(CaseSize size) {
+    {
+        const CompressionResult c = validate_compression(size, false);
+        std::vector<double> d, f;
+        for (std::size_t k = c.samples.size() / 3; k < c.samples.size(); ++k) {
+            d.push_back(c.samples[k].shortening);
+            f.push_back(c.samples[k].force);
+        }
+        // Between the end layers' centres the gauge is L0 - dx.
+        const double gauge = c.length - (c.length / std::round(c.length / (size == CaseSize::quick ? 0.5e-3 : 0.25e-3)));
+        const double k_ref = c.youngs_modulus * c.area / gauge;
+        std::vector<double> travel;
+        for (std::size_t k = c.samples.size() / 3; k < c.samples.size(); ++k)
+            travel.push_back(c.samples[k].travel);
+        return relative(
+            "elastic-squeeze", "force / shortening slope vs E A0 / L0", slope(d, f), k_ref, 5,
+            fmt::format("slope {:.4g} N/m against {:.4g} N/m (shortening between the end layers); "
+                        "against the platen travel {:.4g} N/m (penalty contact in series); {} "
+                        "particles, {} steps",
+                        slope(d, f), k_ref, slope(travel, f), c.particles, c.steps));
+    }
+}
+
+CaseResult plastic_squeeze_case(CaseSize size) {
+    {
+        const CompressionResult c = validate_compression(size, true);
+        double worst = 0, at = 0;
+        for (const auto& q : c.samples) {
+            const double L = c.length - q.travel;
+            const double reduction = q.travel / c.length;
+            if (reduction < 0.03 || reduction > 0.30) continue;  // past yield, to 30 %
+            const double ref = 55.2e3 * c.area * c.length / L;
+            const double e = 100 * std::abs(q.force - ref) / ref;
+            if (e > worst) {
+                worst = e;
+                at = reduction;
+            }
+        }
+        return {"plastic-squeeze", "force vs sigma_y A0 L0 / L, 3-30 % reduction", worst, 5,
+                "%",
+                fmt::format("worst at {:.0f} % height reduction; max plastic strain {:.2f}; "
+                            "{} particles, {} steps",
+                            100 * at, c.max_plastic_strain, c.particles, c.steps)};
+    }
+}
+
+std::vector<CaseResult> brittle_bar_cases(CaseSize size) {
+    std::vector<CaseResult> out;
+    {
+        std::vector<double> mean_load;
+        std::string loads;
+        std::size_t min_fragments = 1000;
+        for (double k : {1e24, 1e26, 1e28}) {
+            double sum = 0;
+            for (std::uint64_t seed : {1, 2, 3}) {
+                const BrittleBarResult b = validate_brittle_bar(size, k, seed);
+                sum += b.peak_load;
+                if (k >= 1e26) min_fragments = std::min(min_fragments, b.fragments);
+            }
+            mean_load.push_back(sum / 3);
+            loads += fmt::format("k {:.0e}: {:.2f} N  ", k, sum / 3);
+        }
+        const bool falls = mean_load[0] > mean_load[1] && mean_load[1] > mean_load[2];
+        out.push_back({"brittle-bar", "failure load falls as flaw density k rises",
+                       falls ? 0.0 : 1.0, 0, "", "mean peak load over seeds 1-3: " + loads});
+        out.push_back({"brittle-bar", "fewest pieces at k >= 1e26 (at least 2 wanted)",
+                       min_fragments >= 2 ? 0.0 : 1.0, 0, "",
+                       fmt::format("fewest fragments over k 1e26, 1e28 and three seeds: {}",
+                                   min_fragments)});
+        const BrittleBarResult a = validate_brittle_bar(size, 1e26, 7);
+        const BrittleBarResult b = validate_brittle_bar(size, 1e26, 7);
+        const bool same = a.peak_load == b.peak_load && a.mean_damage == b.mean_damage &&
+                          a.fragments == b.fragments;
+        out.push_back({"brittle-bar", "same seed, same result (bitwise)", same ? 0.0 : 1.0, 0, "",
+                       fmt::format("peak {:.6g} / {:.6g} N, mean damage {:.6g} / {:.6g}",
+                                   a.peak_load, b.peak_load, a.mean_damage, b.mean_damage)});
+    }
+    return out;
+}
+
+std::vector<CaseResult> validate_solids(CaseSize size) {
+    std::vector<CaseResult> out = plate_cases(size);
+    for (auto&& group : {rings_cases(size), std::vector<CaseResult>{elastic_squeeze_case(size),
+                                                                     plastic_squeeze_case(size)},
+                         brittle_bar_cases(size)})
+        out.insert(out.end(), group.begin(), group.end());
+    return out;
 }
 
 }  // namespace bolus

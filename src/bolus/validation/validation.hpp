@@ -3,6 +3,7 @@
 // `bolus validate GROUP` prints them; tests/validation_*_test.cpp runs the same cases.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -40,6 +41,7 @@ struct RingsResult {
     double momentum_error = 0;  // max over steps of |sum m v| / sum m |v|(0)
     double worst_energy_error = 0, final_energy_error = 0;  // (KE + elastic) vs t = 0
     double left_velocity = 0, right_velocity = 0;             // mean x velocity at the end
+    std::string failure;  // the numerical failure that stopped the run, if any
 };
 RingsResult validate_rubber_rings(CaseSize size, double artificial_stress);
 
@@ -57,6 +59,33 @@ struct CompressionResult {
     long long steps = 0;
 };
 CompressionResult validate_compression(CaseSize size, bool plastic);
+
+// A brittle bar (20 x 4 x 4 mm, the candy's material) pulled apart at a strain rate of 5 /s.
+struct BrittleBarResult {
+    double peak_load = 0, peak_stress = 0, peak_time = 0;  // N, Pa, s
+    double max_damage = 0, mean_damage = 0;
+    std::size_t fragments = 0, particles = 0;
+    long long steps = 0;
+    std::vector<double> crack_x;  // x of the fully damaged particles
+};
+BrittleBarResult validate_brittle_bar(CaseSize size, double flaw_density, std::uint64_t seed);
+
+// Gray et al.'s oscillating plate at tip speed V_f c0.
+struct PlateResult {
+    double period = 0, theory_period = 0, max_amplitude = 0;
+    int half_periods = 0;
+    std::size_t fragments = 0, particles = 0;
+    long long steps = 0;
+};
+PlateResult validate_oscillating_plate(CaseSize size, double vf);
+
+// The solid cases with their verdicts, by group, and all of them (`bolus validate solid`).
+std::vector<CaseResult> plate_cases(CaseSize size);        // period at V_f 0.05 and 0.01
+std::vector<CaseResult> rings_cases(CaseSize size);        // pieces, momentum, energy, ablation
+CaseResult elastic_squeeze_case(CaseSize size);            // slope vs E A0 / L0
+CaseResult plastic_squeeze_case(CaseSize size);            // force vs sigma_y A0 L0 / L
+std::vector<CaseResult> brittle_bar_cases(CaseSize size);  // load vs k, pieces, same seed
+std::vector<CaseResult> validate_solids(CaseSize size);
 
 // All cases of a group ("fluid"); throws InputError for an unknown group.
 std::vector<CaseResult> run_validation(const std::string& group, bool full,

@@ -1,0 +1,701 @@
+// The solid material laws as pure functions: the symmetric tensor and its eigen-decomposition,
+// elasticity (Jaumann rate), von Mises radial return, Grady-Kipp damage, the explicit flaw
+// table, artificial stress and Monaghan's artificial viscosity. Each test checks against an
+// independent computation (full 3x3 products, closed forms, hand-computed values).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "bolus/core/mat3.hpp"
+#include "bolus/core/sym_tensor3.hpp"
+#include "bolus/core/vec3.hpp"
+#include "bolus/physics/solid/artificial_stress.hpp"
+#include "bolus/physics/solid/artificial_viscosity.hpp"
+#include "bolus/physics/solid/damage.hpp"
+#include "bolus/physics/solid/elastic.hpp"
+#include "bolus/physics/solid/flaws.hpp"
+#include "bolus/physics/solid/plasticity.hpp"
+
+using namespace bolus;
+
+namespace {
+
+SymTensor3 random_tensor(std::mt19937_64& rng, double scale = 1.0) {
+    std::uniform_real_distribution<double> u(-1, 1);
+    return {scale * u(rng), scale * u(rng), scale * u(rng),
+            scale * u(rng), scale * u(rng), scale * u(rng)};
+}
+
+// Frobenius norm sqrt(T:T).
+double frob(const SymTensor3& t) { return std::sqrt(double_dot(t)); }
+
+double max_abs_diff(const SymTensor3& a, const SymTensor3& b) {
+    return std::max({std::abs(a.xx - b.xx), std::abs(a.yy - b.yy), std::abs(a.zz - b.zz),
+                     std::abs(a.xy - b.xy), std::abs(a.xz - b.xz), std::abs(a.yz - b.yz)});
+}
+
+double max_abs_diff(const Mat3& a, const Mat3& b) {
+    double d = 0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) d = std::max(d, std::abs(a(i, j) - b(i, j)));
+    return d;
+}
+
+// A full matrix as a SymTensor3, checking that it is symmetric.
+SymTensor3 as_sym(const Mat3& m) {
+    EXPECT_NEAR(m(0, 1), m(1, 0), 1e-12 * (1 + std::abs(m(0, 1))));
+    EXPECT_NEAR(m(0, 2), m(2, 0), 1e-12 * (1 + std::abs(m(0, 2))));
+    EXPECT_NEAR(m(1, 2), m(2, 1), 1e-12 * (1 + std::abs(m(1, 2))));
+    return symmetric_part(m);
+}
+
+// R T R^T with full 3x3 products.
+SymTensor3 rotate(const Mat3& r, const SymTensor3& t) { return as_sym(r * to_mat3(t) * transpose(r)); }
+
+// Plain triple loop A B, independent of Mat3's operator*.
+Mat3 matmul(const Mat3& a, const Mat3& b) {
+    Mat3 c;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            double s = 0;
+            for (int k = 0; k < 3; ++k) s += a(i, k) * b(k, j);
+            c(i, j) = s;
+        }
+    return c;
+}
+
+// sum_ij A_ij B_ij over the full matrices.
+double contract(const Mat3& a, const Mat3& b) {
+    double s = 0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) s += a(i, j) * b(i, j);
+    return s;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// SymTensor3
+
+// deviator() is trace free and differs from T by an isotropic part; double_dot equals the sum of
+// squares of the full matrix; T.v agrees with the full matrix product.
+TEST(SymTensor3, DeviatorDoubleDotAndProduct) {
+    std::mt19937_64 rng(11);
+    for (int n = 0; n < 100; ++n) {
+        const SymTensor3 t = random_tensor(rng, 3.0);
+        const SymTensor3 d = deviator(t);
+        EXPECT_NEAR(trace(d), 0, 1e-14);
+        const SymTensor3 iso = t - d;
+        EXPECT_NEAR(iso.xx, trace(t) / 3, 1e-14);
+        EXPECT_NEAR(iso.yy, trace(t) / 3, 1e-14);
+        EXPECT_NEAR(iso.zz, trace(t) / 3, 1e-14);
+        EXPECT_EQ(iso.xy, 0.0);
+        EXPECT_EQ(iso.xz, 0.0);
+        EXPECT_EQ(iso.yz, 0.0);
+        const Mat3 m = to_mat3(t);
+        EXPECT_NEAR(double_dot(t), contract(m, m), 1e-13);
+        const Vec3 v{0.3, -1.2, 2.5};
+        const Vec3 a = t * v, b = m * v;
+        EXPECT_NEAR(a.x, b.x, 1e-14);
+        EXPECT_NEAR(a.y, b.y, 1e-14);
+        EXPECT_NEAR(a.z, b.z, 1e-14);
+    }
+}
+
+// principal(): random symmetric tensors (fixed seed, several magnitudes) are reconstructed by
+// from_principal to 1e-12 relative; values ascend; the axes are orthonormal eigenvectors; and
+// the Gershgorin bound is never below the largest eigenvalue.
+TEST(SymTensor3, PrincipalReconstructsRandomTensors) {
+    std::mt19937_64 rng(20240611);
+    const double scales[] = {1e-6, 1.0, 1e3, 1e9};
+    for (const double scale : scales) {
+        for (int n = 0; n < 500; ++n) {
+            const SymTensor3 t = random_tensor(rng, scale);
+            const double norm_t = frob(t);
+            const Principal p = principal(t);
+            EXPECT_LE(p.value[0], p.value[1]);
+            EXPECT_LE(p.value[1], p.value[2]);
+            const SymTensor3 back = from_principal(p.value, p.axis);
+            EXPECT_LE(frob(back - t), 1e-12 * norm_t) << "scale " << scale << " n " << n;
+            for (int i = 0; i < 3; ++i) {
+                for (int j = 0; j < 3; ++j)
+                    EXPECT_NEAR(dot(p.axis[i], p.axis[j]), i == j ? 1.0 : 0.0, 1e-12);
+                // T n_k = lambda_k n_k.
+                EXPECT_LE(norm(t * p.axis[i] - p.value[i] * p.axis[i]), 1e-12 * norm_t);
+            }
+            // Eigenvalues sum to the trace (an invariant not taken from the decomposition).
+            EXPECT_NEAR(p.value[0] + p.value[1] + p.value[2], trace(t), 1e-12 * norm_t);
+            EXPECT_GE(largest_eigenvalue_bound(t), p.value[2]);
+        }
+    }
+}
+
+// principal() of a rotated diagonal tensor returns the diagonal values, and degenerate tensors
+// (repeated eigenvalues) still reconstruct.
+TEST(SymTensor3, PrincipalOfRotatedDiagonalAndDegenerate) {
+    const Mat3 r = rotation_about_axis(normalized(Vec3{1, 2, -0.5}), 0.7);
+    const SymTensor3 d{-2.0, 5.0, 1.5, 0, 0, 0};
+    const SymTensor3 t = rotate(r, d);
+    const Principal p = principal(t);
+    EXPECT_NEAR(p.value[0], -2.0, 1e-12);
+    EXPECT_NEAR(p.value[1], 1.5, 1e-12);
+    EXPECT_NEAR(p.value[2], 5.0, 1e-12);
+    // The axis of 5.0 is R e_y (up to sign).
+    const Vec3 ey = r * Vec3{0, 1, 0};
+    EXPECT_NEAR(std::abs(dot(p.axis[2], ey)), 1.0, 1e-12);
+
+    const SymTensor3 degenerate[] = {SymTensor3::diagonal(3.0), SymTensor3{1, 1, 2, 0, 0, 0},
+                                     rotate(r, SymTensor3{4, 4, -1, 0, 0, 0}), SymTensor3{}};
+    for (const SymTensor3& s : degenerate) {
+        const Principal q = principal(s);
+        EXPECT_LE(frob(from_principal(q.value, q.axis) - s), 1e-12 * (1 + frob(s)));
+        EXPECT_GE(largest_eigenvalue_bound(s), q.value[2] - 1e-12 * (1 + frob(s)));
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Elasticity
+
+// Eqs. 7-9 and the energy density against hand values.
+TEST(Elastic, ReferenceValues) {
+    EXPECT_NEAR(solid_sound_speed(4e6, 1000), std::sqrt(4000.0), 1e-12);
+    EXPECT_NEAR(solid_pressure(1010, 1000, 20), 400 * 10.0, 1e-9);
+    EXPECT_NEAR(solid_pressure(990, 1000, 20), -400 * 10.0, 1e-9);
+    const SymTensor3 S{1, -2, 1, 0.5, -0.25, 3};
+    const SymTensor3 sigma = total_stress(7.0, S);
+    EXPECT_EQ(sigma, (SymTensor3{1 - 7.0, -2 - 7.0, 1 - 7.0, 0.5, -0.25, 3}));
+    const double SS = 1 + 4 + 1 + 2 * (0.25 + 0.0625 + 9);
+    EXPECT_NEAR(elastic_energy_density(7.0, S, 100, 50), 49.0 / 200 + SS / 200, 1e-14);
+}
+
+// Jaumann rate under a pure rigid rotation (spin about z): dS/dt = W S - S W computed with
+// independent full 3x3 products; it is trace free and leaves S:S unchanged to first order
+// (S:dS/dt = 0, contracted by hand).
+TEST(Elastic, JaumannRigidSpinAboutZ) {
+    const double w = 2.5;
+    Mat3 grad_v;  // v = (0, 0, w) x x = (-w y, w x, 0)
+    grad_v(0, 1) = -w;
+    grad_v(1, 0) = w;
+    const Mat3 W = grad_v;  // antisymmetric: the spin is the whole gradient
+    const SymTensor3 S{3.0, -1.0, -2.0, 0.7, -0.4, 1.3};
+    const SymTensor3 rate = jaumann_stress_rate(S, grad_v, 1e6);
+    const Mat3 s = to_mat3(S);
+    const Mat3 expected = matmul(W, s) - matmul(s, W);
+    EXPECT_LE(max_abs_diff(to_mat3(rate), expected), 1e-12);
+    // Hand values: (WS - SW)_xx = -2 w S_xy, _yy = 2 w S_xy, _xy = w (S_xx - S_yy),
+    // _xz = -w S_yz, _yz = w S_xz, _zz = 0.
+    EXPECT_NEAR(rate.xx, -2 * w * 0.7, 1e-12);
+    EXPECT_NEAR(rate.yy, 2 * w * 0.7, 1e-12);
+    EXPECT_NEAR(rate.zz, 0.0, 1e-12);
+    EXPECT_NEAR(rate.xy, w * (3.0 - -1.0), 1e-12);
+    EXPECT_NEAR(rate.xz, -w * 1.3, 1e-12);
+    EXPECT_NEAR(rate.yz, w * -0.4, 1e-12);
+    EXPECT_NEAR(trace(rate), 0.0, 1e-12);
+    EXPECT_NEAR(contract(s, to_mat3(rate)), 0.0, 1e-12);
+}
+
+// The same for random antisymmetric velocity gradients (arbitrary spin axes).
+TEST(Elastic, JaumannRandomRigidRotation) {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int n = 0; n < 100; ++n) {
+        const Vec3 om{u(rng), u(rng), u(rng)};
+        Mat3 W;  // [omega]_x
+        W(0, 1) = -om.z, W(0, 2) = om.y, W(1, 0) = om.z;
+        W(1, 2) = -om.x, W(2, 0) = -om.y, W(2, 1) = om.x;
+        const SymTensor3 S = random_tensor(rng, 10.0);
+        const SymTensor3 rate = jaumann_stress_rate(S, W, 123.0);
+        const Mat3 s = to_mat3(S);
+        EXPECT_LE(max_abs_diff(to_mat3(rate), matmul(W, s) - matmul(s, W)), 1e-12);
+        EXPECT_NEAR(trace(rate), 0.0, 1e-12);
+        EXPECT_NEAR(contract(s, to_mat3(rate)), 0.0, 1e-11);
+    }
+}
+
+// Integrating the Jaumann rate (RK4) over a finite rigid rotation co-rotates the stress:
+// S(t) = R(t) S0 R(t)^T, which fixes the sign convention of the rotation terms.
+TEST(Elastic, JaumannIntegratesToCoRotation) {
+    const double w = 1.0, t_end = std::numbers::pi / 2;
+    Mat3 grad_v;
+    grad_v(0, 1) = -w;
+    grad_v(1, 0) = w;
+    const SymTensor3 S0{3.0, -1.0, -2.0, 0.7, -0.4, 1.3};
+    SymTensor3 S = S0;
+    const int steps = 2000;
+    const double dt = t_end / steps;
+    for (int k = 0; k < steps; ++k) {
+        const SymTensor3 k1 = jaumann_stress_rate(S, grad_v, 1.0);
+        const SymTensor3 k2 = jaumann_stress_rate(S + 0.5 * dt * k1, grad_v, 1.0);
+        const SymTensor3 k3 = jaumann_stress_rate(S + 0.5 * dt * k2, grad_v, 1.0);
+        const SymTensor3 k4 = jaumann_stress_rate(S + dt * k3, grad_v, 1.0);
+        S += (dt / 6) * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    const SymTensor3 expected = rotate(rotation_about_axis({0, 0, 1}, w * t_end), S0);
+    EXPECT_LE(max_abs_diff(S, expected), 1e-10);
+    // A 90 degree turn about z swaps xx and yy.
+    EXPECT_NEAR(S.xx, S0.yy, 1e-10);
+    EXPECT_NEAR(S.yy, S0.xx, 1e-10);
+}
+
+// Pure uniaxial strain rate (no spin): dS/dt = 2 G dev(eps_dot), whatever S is.
+TEST(Elastic, JaumannUniaxialStrainRate) {
+    const double G = 3e5, e = 0.02;
+    Mat3 grad_v;
+    grad_v(0, 0) = e;
+    for (const SymTensor3& S : {SymTensor3{}, SymTensor3{3.0, -1.0, -2.0, 0.7, -0.4, 1.3}}) {
+        const SymTensor3 rate = jaumann_stress_rate(S, grad_v, G);
+        EXPECT_NEAR(rate.xx, 2 * G * (2 * e / 3), 1e-9);
+        EXPECT_NEAR(rate.yy, 2 * G * (-e / 3), 1e-9);
+        EXPECT_NEAR(rate.zz, 2 * G * (-e / 3), 1e-9);
+        EXPECT_NEAR(rate.xy, 0.0, 1e-12);
+        EXPECT_NEAR(rate.xz, 0.0, 1e-12);
+        EXPECT_NEAR(rate.yz, 0.0, 1e-12);
+    }
+    // Pure volumetric strain rate produces no deviatoric stress rate.
+    const SymTensor3 iso = jaumann_stress_rate({}, Mat3::identity(), G);
+    EXPECT_LE(frob(iso), 1e-9);
+}
+
+// A general gradient: 2 G dev(sym(L)) + W S - S W with W = (L - L^T)/2.
+TEST(Elastic, JaumannGeneralGradient) {
+    std::mt19937_64 rng(99);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const double G = 50.0;
+    for (int n = 0; n < 50; ++n) {
+        Mat3 L;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) L(i, j) = u(rng);
+        const SymTensor3 S = random_tensor(rng, 5.0);
+        const Mat3 W = 0.5 * (L - transpose(L)), D = 0.5 * (L + transpose(L));
+        const double trD = D(0, 0) + D(1, 1) + D(2, 2);
+        Mat3 expected = 2 * G * (D - (trD / 3) * Mat3::identity());
+        expected += matmul(W, to_mat3(S)) - matmul(to_mat3(S), W);
+        EXPECT_LE(max_abs_diff(to_mat3(jaumann_stress_rate(S, L, G)), expected), 1e-11);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Plasticity
+
+// A trial stress above yield returns exactly to the hardened yield surface along its own
+// direction; d eps_p = (vm - Y)/(3G + H); Y grows by H d eps_p; and the consistency condition
+// vm_trial - 3G d eps_p = Y + H d eps_p holds.
+TEST(Plasticity, RadialReturnAboveYield) {
+    std::mt19937_64 rng(5);
+    const double G = 1e6, Y0 = 2e3;
+    for (const double H : {0.0, 1e5, 2e6}) {
+        for (int n = 0; n < 100; ++n) {
+            const SymTensor3 trial = deviator(random_tensor(rng, 1e4));
+            const double vm = std::sqrt(1.5 * double_dot(trial));
+            EXPECT_NEAR(von_mises(trial), vm, 1e-12 * vm);
+            if (vm <= Y0 * 1.01) continue;
+            const RadialReturn r = radial_return(trial, Y0, G, H);
+            const double dep = (vm - Y0) / (3 * G + H);
+            EXPECT_NEAR(r.plastic_strain_increment, dep, 1e-12 * dep);
+            EXPECT_GT(r.plastic_strain_increment, 0.0);
+            EXPECT_NEAR(r.yield_stress, Y0 + H * dep, 1e-12 * Y0);
+            if (H == 0) {
+                EXPECT_EQ(r.yield_stress, Y0);
+            } else {
+                EXPECT_GT(r.yield_stress, Y0);
+            }
+            EXPECT_NEAR(von_mises(r.stress), r.yield_stress, 1e-12 * r.yield_stress);
+            // Proportional to the trial: result = (Y/vm) trial componentwise.
+            const double c = r.yield_stress / vm;
+            EXPECT_LE(max_abs_diff(r.stress, c * trial), 1e-12 * frob(trial));
+            EXPECT_NEAR(trace(r.stress), 0.0, 1e-9);
+            // Consistency (Wilkins): the elastic predictor minus the plastic corrector.
+            EXPECT_NEAR(vm - 3 * G * r.plastic_strain_increment,
+                        Y0 + H * r.plastic_strain_increment, 1e-12 * vm);
+        }
+    }
+}
+
+// At or below yield the stress, yield stress and increment are returned unchanged.
+TEST(Plasticity, RadialReturnBelowYield) {
+    const SymTensor3 trial{1.0, -0.5, -0.5, 0.2, 0.0, -0.1};
+    const double vm = von_mises(trial);
+    // Hand value: S:S = 1 + 0.25 + 0.25 + 2 (0.04 + 0.01) = 1.6, vm = sqrt(2.4).
+    EXPECT_NEAR(vm, std::sqrt(2.4), 1e-14);
+    for (const double Y : {vm * 1.5, vm}) {
+        const RadialReturn r = radial_return(trial, Y, 1e6, 1e5);
+        EXPECT_EQ(r.stress, trial);
+        EXPECT_EQ(r.plastic_strain_increment, 0.0);
+        EXPECT_EQ(r.yield_stress, Y);
+    }
+    // Just above yield a (tiny) return happens.
+    const RadialReturn r = radial_return(trial, vm * 0.999, 1e6, 0);
+    EXPECT_GT(r.plastic_strain_increment, 0.0);
+    EXPECT_LT(von_mises(r.stress), vm);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Damage
+
+// eq. 20 against the hand value for k = 1e26, m = 9, Cg = 45; eq. 21; eq. 22 = (V k)^(-1/m).
+TEST(Damage, ReferenceValues) {
+    const double alpha = grady_kipp_alpha(45.0, 1e26, 9.0);
+    const double hand = 8 * std::numbers::pi * 45.0 * 45.0 * 45.0 * 1e26 / (10.0 * 11.0 * 12.0);
+    EXPECT_NEAR(alpha, hand, 1e-12 * hand);
+    EXPECT_NEAR(alpha, 1.7350159e29, 1e-6 * 1.7350159e29);  // 8 pi 91125 1e26 / 1320
+    EXPECT_NEAR(effective_tensile_strain(3e6, 4e8, 1.5e8), 3e6 / (4e8 + 2e8), 1e-18);
+    const double V = 1e-9, k = 1e26, m = 9;
+    EXPECT_NEAR(damage_threshold(V, k, m), std::pow(V * k, -1.0 / m), 1e-15);
+    EXPECT_NEAR(std::pow(damage_threshold(V, k, m), m) * V * k, 1.0, 1e-12);
+    EXPECT_NEAR(damage_threshold(1e-9, 1e27, 1.0), 1e-18, 1e-30);
+}
+
+// At a constant strain rate eps = eps_dot t with no cap (active = total = 1), integrating
+// d(D^{1/3})/dt = (m + 3)/3 alpha^{1/3} eps^{m/3} gives D^{1/3} = alpha^{1/3} eps_dot^{m/3}
+// t^{(m+3)/3}, i.e. D = alpha eps^m t^3. grow_damage stepped many times (strain at each step's
+// midpoint) reproduces it to 1e-3 relative.
+TEST(Damage, GrowthMatchesClosedFormAtConstantStrainRate) {
+    const double m = 9, eps_dot = 100.0, t_end = 1e-4;  // eps(t_end) = 1e-2
+    // alpha with D(t_end) = 0.5.
+    const double alpha = 0.5 / (std::pow(eps_dot * t_end, m) * t_end * t_end * t_end);
+    const int steps = 100000;
+    const double dt = t_end / steps;
+    double D = 0;
+    for (int i = 0; i < steps; ++i) {
+        const double eps_mid = eps_dot * (i + 0.5) * dt;
+        const double next = grow_damage(D, eps_mid, alpha, m, 1, 1, dt);
+        EXPECT_GE(next, D);
+        D = next;
+        if ((i + 1) % 10000 == 0) {
+            const double t = (i + 1) * dt, eps = eps_dot * t;
+            const double closed = alpha * std::pow(eps, m) * t * t * t;
+            EXPECT_NEAR(D, closed, 1e-3 * closed) << "t " << t;
+        }
+    }
+    EXPECT_NEAR(D, 0.5, 5e-4);
+    // The rate itself: d(D^{1/3})/dt of the closed form.
+    const double eps = 3e-3;
+    EXPECT_NEAR(damage_growth_rate(eps, alpha, m),
+                (m + 3) / 3 * std::cbrt(alpha) * std::pow(eps, m / 3),
+                1e-12 * damage_growth_rate(eps, alpha, m));
+}
+
+// D never exceeds active/total (nor 1), never decreases, and zero/negative strain or no active
+// flaws give no growth.
+TEST(Damage, CapMonotonicityAndNoGrowth) {
+    const double alpha = 1e30, m = 9;
+    // Huge step: capped at 3/10.
+    EXPECT_DOUBLE_EQ(grow_damage(0.0, 1e-2, alpha, m, 3, 10, 1.0), 0.3);
+    EXPECT_LE(grow_damage(0.0, 1e-2, alpha, m, 3, 10, 1.0), 0.3);
+    EXPECT_EQ(grow_damage(0.0, 1e-2, alpha, m, 10, 10, 1.0), 1.0);
+    EXPECT_EQ(grow_damage(0.0, 1e-2, alpha, m, 20, 10, 1.0), 1.0);  // cap never above 1
+    // Repeated small steps approach and stay at the cap.
+    double D = 0;
+    for (int i = 0; i < 10000; ++i) {
+        const double next = grow_damage(D, 1e-2, alpha, m, 2, 5, 1e-8);
+        EXPECT_GE(next, D);
+        EXPECT_LE(next, 0.4);
+        D = next;
+    }
+    EXPECT_DOUBLE_EQ(D, 0.4);
+    // Already above the cap (fewer active flaws now): damage does not heal.
+    EXPECT_EQ(grow_damage(0.5, 1e-2, alpha, m, 1, 10, 1e-6), 0.5);
+    // No growth for zero / negative strain or no active flaws. (With zero strain the
+    // cbrt-then-cube round trip may move D by an ulp, so compare to 4 ulps, and check that
+    // many such steps do not ratchet it up.)
+    EXPECT_DOUBLE_EQ(grow_damage(0.2, 0.0, alpha, m, 5, 10, 1e-3), 0.2);
+    EXPECT_DOUBLE_EQ(grow_damage(0.2, -1e-2, alpha, m, 5, 10, 1e-3), 0.2);
+    double idle = 0.2;
+    for (int i = 0; i < 100000; ++i) idle = grow_damage(idle, i % 2 ? 0.0 : -1e-3, alpha, m, 5, 10, 1e-3);
+    EXPECT_DOUBLE_EQ(idle, 0.2);
+    EXPECT_EQ(grow_damage(0.2, 1e-2, alpha, m, 0, 10, 1e-3), 0.2);
+    EXPECT_EQ(grow_damage(0.0, 1e-2, alpha, m, 0, 0, 1e-3), 0.0);
+    EXPECT_EQ(damage_growth_rate(0.0, alpha, m), 0.0);
+    EXPECT_EQ(damage_growth_rate(-1.0, alpha, m), 0.0);
+    // Positive strain, uncapped small step: D^{1/3} grows by exactly dt * rate.
+    const double dt = 1e-9, eps = 1e-3;
+    const double root = std::cbrt(0.001) + dt * damage_growth_rate(eps, alpha, m);
+    EXPECT_NEAR(grow_damage(0.001, eps, alpha, m, 10, 10, dt), root * root * root, 1e-15);
+    EXPECT_GT(grow_damage(0.001, eps, alpha, m, 10, 10, dt), 0.001);
+}
+
+// damaged_stress: tensile principal values scale by 1 - D, compressive ones are kept (checked
+// through principal() of the result); D = 0 returns the input; D = 1 zeroes a purely tensile
+// tensor; a purely compressive tensor is unchanged.
+TEST(Damage, DamagedStressScalesTensilePart) {
+    std::mt19937_64 rng(3);
+    int mixed = 0;
+    for (int n = 0; n < 300; ++n) {
+        const SymTensor3 sigma = random_tensor(rng, 1e6);
+        EXPECT_EQ(damaged_stress(sigma, 0.0), sigma);
+        const Principal p = principal(sigma);
+        if (p.value[0] < 0 && p.value[2] > 0) ++mixed;
+        const double D = 0.3 + 0.6 * (n % 3) / 2.0;  // 0.3, 0.6, 0.9
+        const Principal q = principal(damaged_stress(sigma, D));
+        for (int k = 0; k < 3; ++k) {
+            const double expected = p.value[k] > 0 ? (1 - D) * p.value[k] : p.value[k];
+            EXPECT_NEAR(q.value[k], expected, 1e-9 * 1e6) << n << " " << k;
+        }
+        // Compressive part kept exactly in the frame: trace of the compressive part.
+        double neg = 0;
+        for (double v : p.value)
+            if (v < 0) neg += v;
+        double neg_q = 0;
+        for (double v : q.value)
+            if (v < 0) neg_q += v;
+        EXPECT_NEAR(neg, neg_q, 1e-9 * 1e6);
+    }
+    EXPECT_GT(mixed, 50);  // the random set exercises mixed-sign tensors
+
+    // Purely tensile (positive definite, with shear) and D = 1: zero.
+    const Mat3 r = rotation_about_axis(normalized(Vec3{0.3, -1, 2}), 1.1);
+    const SymTensor3 tensile = rotate(r, SymTensor3{1e6, 2e6, 5e5, 0, 0, 0});
+    EXPECT_LE(frob(damaged_stress(tensile, 1.0)), 1e-9 * 1e6);
+    // Half damage halves a purely tensile tensor.
+    EXPECT_LE(max_abs_diff(damaged_stress(tensile, 0.5), 0.5 * tensile), 1e-9 * 1e6);
+    // Purely compressive: unchanged, even with D = 1.
+    const SymTensor3 comp = rotate(r, SymTensor3{-1e6, -2e6, -5e5, 0, 0, 0});
+    EXPECT_LE(max_abs_diff(damaged_stress(comp, 1.0), comp), 1e-9 * 1e6);
+    // Mixed, in a rotated frame: R diag(s1, s2, s3) R^T -> R diag((1-D) s1, s2, (1-D) s3) R^T.
+    const SymTensor3 mixed_t = rotate(r, SymTensor3{4e5, -3e5, 1e5, 0, 0, 0});
+    const SymTensor3 expected = rotate(r, SymTensor3{0.25 * 4e5, -3e5, 0.25 * 1e5, 0, 0, 0});
+    EXPECT_LE(max_abs_diff(damaged_stress(mixed_t, 0.75), expected), 1e-9 * 1e6);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Flaws
+
+namespace {
+
+std::vector<std::vector<double>> table_contents(const FlawTable& t, std::uint32_t n) {
+    std::vector<std::vector<double>> r(n);
+    for (std::uint32_t id = 0; id < n; ++id) {
+        const auto s = t.of(id);
+        r[id].assign(s.begin(), s.end());
+    }
+    return r;
+}
+
+}  // namespace
+
+// A group of N = 1000 ids (5 .. 1004 of 1010 particles) gets round(N ln N) flaws plus one for
+// each particle left empty; every flaw index j = 1 .. size() appears exactly once (threshold
+// (j/(kV))^(1/m)); every particle has >= 1 flaw, sorted; the weakest is (1/(kV))^(1/m); ids not
+// in the group (inside or beyond particle_count) have empty spans; active() counts thresholds
+// <= eps.
+TEST(Flaws, GroupInvariants) {
+    const std::uint32_t N = 1000, first = 5, count = 1010;
+    const double V = 2e-6, k = 1e20, m = 6;
+    std::vector<std::uint32_t> ids(N);
+    for (std::uint32_t i = 0; i < N; ++i) ids[i] = first + i;
+    FlawTable t;
+    t.add_group(ids, V, k, m, 42);
+    t.finish(count);
+
+    const auto drawn = static_cast<std::size_t>(std::round(N * std::log(double(N))));
+    EXPECT_EQ(drawn, 6908u);
+    std::size_t empty_filled = 0, sum = 0;
+    std::set<long long> indices;
+    double weakest = INFINITY;
+    for (const std::uint32_t id : ids) {
+        const auto s = t.of(id);
+        ASSERT_GE(s.size(), 1u) << id;
+        EXPECT_EQ(t.total(id), static_cast<int>(s.size()));
+        EXPECT_TRUE(std::is_sorted(s.begin(), s.end())) << id;
+        sum += s.size();
+        bool has_late = false;
+        for (const double th : s) {
+            weakest = std::min(weakest, th);
+            const double j = std::pow(th, m) * k * V;
+            const long long jr = std::llround(j);
+            EXPECT_NEAR(j, double(jr), 1e-6 * j);
+            EXPECT_TRUE(indices.insert(jr).second) << "duplicate flaw index " << jr;
+            if (jr > static_cast<long long>(drawn)) has_late = true;
+        }
+        if (has_late) {
+            ++empty_filled;
+            EXPECT_EQ(s.size(), 1u) << "a late threshold goes only to a particle left empty";
+        }
+    }
+    EXPECT_EQ(sum, t.size());
+    EXPECT_EQ(t.size(), drawn + empty_filled);
+    EXPECT_LE(empty_filled, 20u);  // expected about N e^{-ln N} = 1
+    ASSERT_FALSE(indices.empty());
+    EXPECT_EQ(*indices.begin(), 1);
+    EXPECT_EQ(*indices.rbegin(), static_cast<long long>(t.size()));
+    EXPECT_EQ(indices.size(), t.size());
+    EXPECT_NEAR(weakest, std::pow(1 / (k * V), 1 / m), 1e-12 * weakest);
+    EXPECT_NEAR(weakest, damage_threshold(V, k, m), 1e-12 * weakest);
+
+    // Ids outside the group.
+    for (const std::uint32_t id : {0u, 4u, 1005u, 1009u, 1010u, 5000u}) {
+        EXPECT_TRUE(t.of(id).empty()) << id;
+        EXPECT_EQ(t.total(id), 0);
+        EXPECT_EQ(t.active(id, 1e30), 0);
+    }
+
+    // active(id, eps) = number of thresholds <= eps, at, between and around the thresholds.
+    for (const std::uint32_t id : {first, first + 17, first + 500, first + N - 1}) {
+        const auto s = t.of(id);
+        std::vector<double> probes{0.0, s.front() * 0.999, 1e30};
+        for (const double th : s) probes.push_back(th), probes.push_back(th * 1.0001);
+        for (const double eps : probes) {
+            const int expected =
+                static_cast<int>(std::count_if(s.begin(), s.end(), [&](double th) { return th <= eps; }));
+            EXPECT_EQ(t.active(id, eps), expected) << id << " " << eps;
+        }
+        EXPECT_EQ(t.active(id, s.front()), 1 + static_cast<int>(std::count(s.begin() + 1, s.end(), s.front())));
+        EXPECT_EQ(t.active(id, 1e30), t.total(id));
+    }
+}
+
+// Small groups, where particles are certainly left empty by the N ln N draw: N = 2 draws
+// round(2 ln 2) = 1 flaw, so the other particle gets the next threshold (j = 2); N = 1 gets one
+// flaw (at least one is drawn). Every particle ends with >= 1 flaw.
+TEST(Flaws, SmallGroupsFillEmptyParticles) {
+    const double V = 1e-6, k = 1e22, m = 9;
+    auto th = [&](double j) { return std::pow(j / (k * V), 1 / m); };
+    for (const std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+        const std::uint32_t ids[] = {3, 4};
+        FlawTable t;
+        t.add_group(ids, V, k, m, seed);
+        t.finish(6);
+        EXPECT_EQ(t.size(), 2u);
+        ASSERT_EQ(t.total(3), 1);
+        ASSERT_EQ(t.total(4), 1);
+        const double lo = std::min(t.of(3)[0], t.of(4)[0]), hi = std::max(t.of(3)[0], t.of(4)[0]);
+        EXPECT_NEAR(lo, th(1), 1e-12 * lo);
+        EXPECT_NEAR(hi, th(2), 1e-12 * hi);
+        EXPECT_TRUE(t.of(5).empty());
+    }
+    const std::uint32_t one[] = {0};
+    FlawTable u;
+    u.add_group(one, V, k, m, 9);
+    u.finish(1);
+    ASSERT_EQ(u.total(0), 1);
+    EXPECT_NEAR(u.of(0)[0], th(1), 1e-12 * th(1));
+    // N = 10: round(10 ln 10) = 23 flaws; each particle >= 1; total = 23 + the empty ones.
+    std::vector<std::uint32_t> ten(10);
+    for (std::uint32_t i = 0; i < 10; ++i) ten[i] = i;
+    for (std::uint64_t seed = 0; seed < 20; ++seed) {
+        FlawTable w;
+        w.add_group(ten, V, k, m, seed);
+        w.finish(10);
+        std::size_t late = 0;
+        for (const std::uint32_t id : ten) {
+            ASSERT_GE(w.total(id), 1) << seed << " " << id;
+            if (w.of(id).back() > th(23.5)) {
+                ++late;
+                EXPECT_EQ(w.total(id), 1);
+            }
+        }
+        EXPECT_EQ(w.size(), 23 + late);
+    }
+}
+
+// Same seed: identical tables; another seed: a different table with the same flaw count
+// statistics; two groups do not share ids.
+TEST(Flaws, SeedReproducibilityAndGroups) {
+    const std::uint32_t N = 1000;
+    std::vector<std::uint32_t> ids(N);
+    for (std::uint32_t i = 0; i < N; ++i) ids[i] = i;
+    auto build = [&](std::uint64_t seed) {
+        FlawTable t;
+        t.add_group(ids, 1e-6, 1e22, 9, seed);
+        t.finish(N);
+        return t;
+    };
+    const FlawTable a = build(1), b = build(1), c = build(2);
+    EXPECT_EQ(table_contents(a, N), table_contents(b, N));
+    EXPECT_NE(table_contents(a, N), table_contents(c, N));
+
+    // Two groups (even and odd ids) with different materials, one finish.
+    std::vector<std::uint32_t> even, odd;
+    for (std::uint32_t i = 0; i < 2 * N; ++i) (i % 2 ? odd : even).push_back(i);
+    FlawTable g;
+    g.add_group(even, 1e-6, 1e22, 9, 7);
+    g.add_group(odd, 2e-6, 1e21, 6, 8);
+    g.finish(2 * N + 3);
+    std::size_t sum = 0;
+    for (std::uint32_t i = 0; i < 2 * N; ++i) {
+        ASSERT_GE(g.total(i), 1);
+        sum += g.of(i).size();
+    }
+    EXPECT_EQ(sum, g.size());
+    double weakest_even = INFINITY, weakest_odd = INFINITY;
+    for (std::uint32_t i = 0; i < 2 * N; ++i)
+        (i % 2 ? weakest_odd : weakest_even) = std::min(i % 2 ? weakest_odd : weakest_even, g.of(i)[0]);
+    EXPECT_NEAR(weakest_even, std::pow(1 / (1e22 * 1e-6), 1.0 / 9), 1e-12);
+    EXPECT_NEAR(weakest_odd, std::pow(1 / (1e21 * 2e-6), 1.0 / 6), 1e-12);
+    for (std::uint32_t id = 2 * N; id < 2 * N + 5; ++id) EXPECT_TRUE(g.of(id).empty());
+    // A group's flaws depend only on its own ids/parameters/seed: the even group alone is the
+    // same as within the two-group table.
+    FlawTable e;
+    e.add_group(even, 1e-6, 1e22, 9, 7);
+    e.finish(2 * N);
+    for (const std::uint32_t id : even) {
+        const auto x = e.of(id), y = g.of(id);
+        ASSERT_EQ(x.size(), y.size());
+        EXPECT_TRUE(std::equal(x.begin(), x.end(), y.begin()));
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Artificial stress and viscosity
+
+// A purely compressive tensor (negative definite, with shear so that the Gershgorin bound is
+// positive and the eigen path runs) gives zero; so does a zero coefficient.
+TEST(ArtificialStress, CompressiveGivesZero) {
+    const SymTensor3 comp{-1, -1, -3, 0.8, 0.3, 0.3};  // largest eigenvalue about -0.14
+    ASSERT_GT(largest_eigenvalue_bound(comp), 0);
+    EXPECT_LT(principal(comp).value[2], 0);
+    EXPECT_LE(frob(artificial_stress(comp, 0.3)), 1e-15);
+    EXPECT_EQ(artificial_stress(SymTensor3{-1, -2, -3, 0, 0, 0}, 0.3), SymTensor3{});
+    EXPECT_EQ(artificial_stress(SymTensor3{1, 2, 3, 0.1, 0, 0}, 0.0), SymTensor3{});
+}
+
+// diag(s1 > 0, s2 < 0, s3 > 0) gives diag(-eps s1, 0, -eps s3), and in rotated frames
+// R diag(...) R^T gives R diag(-eps s1, 0, -eps s3) R^T.
+TEST(ArtificialStress, TensilePrincipalPart) {
+    const double eps = 0.3, s1 = 2.0, s2 = -5.0, s3 = 0.7;
+    const SymTensor3 d{s1, s2, s3, 0, 0, 0};
+    const SymTensor3 expected_d{-eps * s1, 0, -eps * s3, 0, 0, 0};
+    EXPECT_LE(max_abs_diff(artificial_stress(d, eps), expected_d), 1e-14);
+    const Vec3 axes[] = {{0, 0, 1}, {1, 0, 0}, normalized(Vec3{1, 1, 1}), normalized(Vec3{-0.3, 2, 0.8})};
+    for (const Vec3& axis : axes) {
+        for (const double angle : {0.3, 1.0, 2.5}) {
+            const Mat3 r = rotation_about_axis(axis, angle);
+            const SymTensor3 t = rotate(r, d);
+            EXPECT_LE(max_abs_diff(artificial_stress(t, eps), rotate(r, expected_d)), 1e-13)
+                << angle;
+        }
+    }
+}
+
+// f_ab^n: 1 at r = dx, (w/w_dx)^n otherwise.
+TEST(ArtificialStress, Factor) {
+    for (const double w_dx : {1.0, 49.0, 3.7e5}) EXPECT_DOUBLE_EQ(artificial_stress_factor(w_dx, 1 / w_dx, 4), 1.0);
+    EXPECT_DOUBLE_EQ(artificial_stress_factor(0.5, 1.0, 4), 0.0625);
+    EXPECT_DOUBLE_EQ(artificial_stress_factor(3.0, 0.5, 3), 3.375);
+    EXPECT_EQ(artificial_stress_factor(0.0, 2.0, 4), 0.0);
+}
+
+// Pi_ab is zero for separating (v.r >= 0) and positive for approaching pairs, with the hand value
+// (-alpha c mu + beta mu^2) / rho, mu = h v.r / (r^2 + eta^2).
+TEST(ArtificialViscosity, SignAndValue) {
+    const ArtificialViscosity p{1.0, 2.0};
+    EXPECT_EQ(monaghan_viscosity(0.0, 1e-4, 1e-8, 0.01, 50, 1000, p), 0.0);
+    EXPECT_EQ(monaghan_viscosity(1e-3, 1e-4, 1e-8, 0.01, 50, 1000, p), 0.0);
+    for (const double vr : {-1e-9, -1e-5, -1e-3, -1.0}) {
+        const double pi = monaghan_viscosity(vr, 1e-4, 1e-8, 0.01, 50, 1000, p);
+        EXPECT_GT(pi, 0.0) << vr;
+        const double mu = 0.01 * vr / (1e-4 + 1e-8);
+        EXPECT_NEAR(pi, (-1.0 * 50 * mu + 2.0 * mu * mu) / 1000, 1e-12 * pi);
+    }
+    // Larger approach speed, larger Pi.
+    EXPECT_GT(monaghan_viscosity(-2e-3, 1e-4, 1e-8, 0.01, 50, 1000, p),
+              monaghan_viscosity(-1e-3, 1e-4, 1e-8, 0.01, 50, 1000, p));
+    // The beta term alone is still positive.
+    EXPECT_GT(monaghan_viscosity(-1e-3, 1e-4, 1e-8, 0.01, 50, 1000, ArtificialViscosity{0.0, 2.0}), 0.0);
+}

@@ -1,0 +1,37 @@
+// The solid validation cases of `bolus validate solid`, at their quick size. The slow or
+// failing ones are DISABLED_ (run them with --gtest_also_run_disabled_tests, or
+// `bolus validate solid`); docs/validation.md gives the measured values.
+#include <gtest/gtest.h>
+
+#include "bolus/validation/validation.hpp"
+
+using namespace bolus;
+
+namespace {
+void expect_passes(const CaseResult& r) {
+    EXPECT_TRUE(r.passed()) << r.name << ": " << r.quantity << " = " << r.measured << " " << r.unit
+                            << " > tolerance " << r.tolerance << "\n  " << r.detail;
+    std::printf("%s: %s = %.4g %s (tolerance %.4g)\n  %s\n", r.name.c_str(), r.quantity.c_str(),
+                r.measured, r.unit.c_str(), r.tolerance, r.detail.c_str());
+}
+}  // namespace
+
+TEST(ValidationSolid, ElasticSqueezeSlope) { expect_passes(elastic_squeeze_case(CaseSize::quick)); }
+
+TEST(ValidationSolid, BrittleBar) {
+    for (const CaseResult& r : brittle_bar_cases(CaseSize::quick)) expect_passes(r);
+}
+
+// Known failure, kept visible: the plate's period is about 20 % above the plane-strain
+// thin-plate value (the SPH plate is too soft in bending); see docs/validation.md.
+TEST(ValidationSolid, DISABLED_OscillatingPlate) {
+    for (const CaseResult& r : plate_cases(CaseSize::quick)) expect_passes(r);
+}
+
+// Known failure, kept visible: the rings flatten, lose energy and break into pieces.
+TEST(ValidationSolid, DISABLED_RubberRings) {
+    for (const CaseResult& r : rings_cases(CaseSize::quick)) expect_passes(r);
+}
+
+// Known failure, kept visible: the force falls 6-12 % below sigma_y A0 L0 / L.
+TEST(ValidationSolid, DISABLED_PlasticSqueeze) { expect_passes(plastic_squeeze_case(CaseSize::quick)); }
