@@ -43,24 +43,27 @@ Shape to_shape(const ShapeConfig& c) {
     throw std::logic_error("to_shape: a mesh is not a primitive");
 }
 
-// Whether p lies inside the region (meshes loaded once by the caller).
-bool region_contains(const ShapeConfig& region, const TriangleMesh* mesh, const Vec3& p) {
-    if (region.kind == ShapeConfig::Kind::mesh) return inside(*mesh, p);
-    return contains(to_shape(region), p);
-}
-
 TriangleMesh region_mesh(const ShapeConfig& region) {
     TriangleMesh mesh = load_mesh(region.mesh_file, region.mesh_scale);
     transform(mesh, 1.0, region.mesh_translate);
     return mesh;
 }
 
-std::vector<Vec3> fill_region(const ShapeConfig& region, double dx) {
+// Which of `points` lie inside the region (a primitive or a closed mesh).
+std::vector<char> inside_region(const ShapeConfig& region, std::span<const Vec3> points) {
+    std::vector<char> in(points.size(), 0);
     if (region.kind == ShapeConfig::Kind::mesh) {
-        TriangleMesh mesh = load_mesh(region.mesh_file, region.mesh_scale);
-        transform(mesh, 1.0, region.mesh_translate);
-        return fill_lattice(mesh, dx);
+        const TriangleMesh mesh = region_mesh(region);
+        parallel_for(points.size(), [&](std::size_t k) { in[k] = inside(mesh, points[k]); });
+    } else {
+        const Shape shape = to_shape(region);
+        parallel_for(points.size(), [&](std::size_t k) { in[k] = contains(shape, points[k]); });
     }
+    return in;
+}
+
+std::vector<Vec3> fill_region(const ShapeConfig& region, double dx) {
+    if (region.kind == ShapeConfig::Kind::mesh) return fill_lattice(region_mesh(region), dx);
     return fill_lattice(to_shape(region), dx);
 }
 
@@ -193,18 +196,24 @@ std::vector<Vec3> Simulation::clear_of_walls(std::vector<Vec3> points) const {
     return kept;
 }
 
+std::vector<Vec3> Simulation::body_points(const char* kind, const std::string& name,
+                                          const ShapeConfig& region) const {
+    const double dx = scene_.spacing;
+    std::vector<Vec3> points = clear_of_walls(fill_region(region, dx));
+    if (points.empty())
+        throw InputError(fmt::format("{}: {} '{}': its region holds no lattice point at spacing "
+                                     "{} m (is the region smaller than the spacing?)",
+                                     scene_.source_file, kind, name, dx));
+    return points;
+}
+
 void Simulation::fill_bodies() {
     const SceneConfig& s = scene_;
     const double dx = s.spacing, volume = dx * dx * dx;
     const Vec3 g = s.gravity;
     const double g_norm = norm(g);
     for (const FluidConfig& fluid : s.fluids) {
-        const std::vector<Vec3> points = clear_of_walls(fill_region(fluid.region, dx));
-        if (points.empty())
-            throw InputError(fmt::format(
-                "{}: fluid '{}': its region holds no lattice point at spacing {} m (is the region "
-                "smaller than the spacing?)",
-                s.source_file, fluid.name, dx));
+        const std::vector<Vec3> points = body_points("fluid", fluid.name, fluid.region);
         const std::int32_t body = static_cast<std::int32_t>(bodies_.size());
         bodies_.push_back(
             {fluid.name, TaitParams{fluid.density, sound_speed_, fluid.gamma}, fluid.viscosity});
@@ -275,12 +284,7 @@ void Simulation::fill_solids() {
         throw std::logic_error("fill_solids: unknown material " + name);  // the schema checks
     };
     for (const SolidConfig& solid : s.solids) {
-        const std::vector<Vec3> points = clear_of_walls(fill_region(solid.region, dx));
-        if (points.empty())
-            throw InputError(fmt::format(
-                "{}: solid '{}': its region holds no lattice point at spacing {} m (is the region "
-                "smaller than the spacing?)",
-                s.source_file, solid.name, dx));
+        const std::vector<Vec3> points = body_points("solid", solid.name, solid.region);
         const std::int32_t body = static_cast<std::int32_t>(bodies_.size());
         const std::int32_t main = material_index(solid.material);
         bodies_.push_back({solid.name, TaitParams{}, 0.0, main});
@@ -288,21 +292,17 @@ void Simulation::fill_solids() {
         std::vector<std::int32_t> point_material(points.size(), main);
         for (const InclusionConfig& inc : solid.inclusions) {
             const std::int32_t m = material_index(inc.material);
-            TriangleMesh mesh;
-            if (inc.region.kind == ShapeConfig::Kind::mesh) mesh = region_mesh(inc.region);
-            parallel_for(points.size(), [&](std::size_t k) {
-                if (region_contains(inc.region, &mesh, points[k])) point_material[k] = m;
-            });
+            const std::vector<char> in = inside_region(inc.region, points);
+            for (std::size_t k = 0; k < points.size(); ++k)
+                if (in[k]) point_material[k] = m;
         }
-        std::vector<std::int32_t> clamped(points.size(), 0);
+        std::vector<std::int32_t> clamped(points.size(), 0);  // clamp number + 1
         for (std::size_t c = 0; c < solid.clamps.size(); ++c) {
             const ClampConfig& clamp = solid.clamps[c];
-            TriangleMesh mesh;
-            if (clamp.region.kind == ShapeConfig::Kind::mesh) mesh = region_mesh(clamp.region);
+            const std::vector<char> in = inside_region(clamp.region, points);
             const auto number = static_cast<std::int32_t>(clamps_.size() + 1);
-            parallel_for(points.size(), [&](std::size_t k) {
-                if (region_contains(clamp.region, &mesh, points[k])) clamped[k] = number;
-            });
+            for (std::size_t k = 0; k < points.size(); ++k)
+                if (in[k]) clamped[k] = number;
             clamps_.push_back({fmt::format("{}_clamp{}", solid.name, c), clamp.velocity, Vec3{}});
         }
         const std::size_t first = store_.append(points.size());

@@ -109,6 +109,9 @@ class Simulation {
     void request_rebuild() { rebuild_requested_ = true; }
 
   private:
+    // The lattice points of a body's region, clear of the walls (none: an InputError).
+    std::vector<Vec3> body_points(const char* kind, const std::string& name,
+                                  const ShapeConfig& region) const;
     void fill_bodies();
     void fill_solids();
     void declare_solid_fields();

@@ -118,6 +118,8 @@ CompressionResult validate_compression(CaseSize size, bool plastic) {
     }
     const double gauge0 = mean_z(sim, top) - mean_z(sim, bottom);
     CompressionResult r;
+    r.spacing = dx;
+    r.yield_stress = gel.yield_stress;
     r.youngs_modulus = E;
     r.area = A0;
     r.length = length;
@@ -463,49 +465,41 @@ std::vector<CaseResult> rings_cases(CaseSize size) {
 }
 
 CaseResult elastic_squeeze_case(CaseSize size) {
-    {
-        const CompressionResult c = validate_compression(size, false);
-        std::vector<double> d, f;
-        for (std::size_t k = c.samples.size() / 3; k < c.samples.size(); ++k) {
-            d.push_back(c.samples[k].shortening);
-            f.push_back(c.samples[k].force);
-        }
-        // Between the end layers' centres the gauge is L0 - dx.
-        const double gauge = c.length - (c.length / std::round(c.length / (size == CaseSize::quick ? 0.5e-3 : 0.25e-3)));
-        const double k_ref = c.youngs_modulus * c.area / gauge;
-        std::vector<double> travel;
-        for (std::size_t k = c.samples.size() / 3; k < c.samples.size(); ++k)
-            travel.push_back(c.samples[k].travel);
-        return relative(
-            "elastic-squeeze", "force / shortening slope vs E A0 / L0", slope(d, f), k_ref, 5,
-            fmt::format("slope {:.4g} N/m against {:.4g} N/m (shortening between the end layers); "
-                        "against the platen travel {:.4g} N/m (penalty contact in series); {} "
-                        "particles, {} steps",
-                        slope(d, f), k_ref, slope(travel, f), c.particles, c.steps));
+    const CompressionResult c = validate_compression(size, false);
+    // The slope over the last two thirds of the loading, once the start-up wave has passed.
+    std::vector<double> shortening, travel, force;
+    for (std::size_t k = c.samples.size() / 3; k < c.samples.size(); ++k) {
+        shortening.push_back(c.samples[k].shortening);
+        travel.push_back(c.samples[k].travel);
+        force.push_back(c.samples[k].force);
     }
+    const double gauge = c.length - c.spacing;  // between the end layers' centres
+    const double k_ref = c.youngs_modulus * c.area / gauge;
+    const double k = slope(shortening, force);
+    return relative("elastic-squeeze", "force / shortening slope vs E A0 / L0", k, k_ref, 5,
+                    fmt::format("slope {:.4g} N/m against {:.4g} N/m (shortening between the end "
+                                "layers); against the platen travel {:.4g} N/m (penalty contact "
+                                "in series); {} particles, {} steps",
+                                k, k_ref, slope(travel, force), c.particles, c.steps));
 }
 
 CaseResult plastic_squeeze_case(CaseSize size) {
-    {
-        const CompressionResult c = validate_compression(size, true);
-        double worst = 0, at = 0;
-        for (const auto& q : c.samples) {
-            const double L = c.length - q.travel;
-            const double reduction = q.travel / c.length;
-            if (reduction < 0.03 || reduction > 0.30) continue;  // past yield, to 30 %
-            const double ref = 55.2e3 * c.area * c.length / L;
-            const double e = 100 * std::abs(q.force - ref) / ref;
-            if (e > worst) {
-                worst = e;
-                at = reduction;
-            }
+    const CompressionResult c = validate_compression(size, true);
+    double worst = 0, at = 0;
+    for (const auto& q : c.samples) {
+        const double reduction = q.travel / c.length;
+        if (reduction < 0.03 || reduction > 0.30) continue;  // past yield, to 30 %
+        const double ref = c.yield_stress * c.area * c.length / (c.length - q.travel);
+        const double e = 100 * std::abs(q.force - ref) / ref;
+        if (e > worst) {
+            worst = e;
+            at = reduction;
         }
-        return {"plastic-squeeze", "force vs sigma_y A0 L0 / L, 3-30 % reduction", worst, 5,
-                "%",
-                fmt::format("worst at {:.0f} % height reduction; max plastic strain {:.2f}; "
-                            "{} particles, {} steps",
-                            100 * at, c.max_plastic_strain, c.particles, c.steps)};
     }
+    return {"plastic-squeeze", "force vs sigma_y A0 L0 / L, 3-30 % reduction", worst, 5, "%",
+            fmt::format("worst at {:.0f} % height reduction; max plastic strain {:.2f}; {} "
+                        "particles, {} steps",
+                        100 * at, c.max_plastic_strain, c.particles, c.steps)};
 }
 
 std::vector<CaseResult> brittle_bar_cases(CaseSize size) {

@@ -52,7 +52,7 @@ struct CompressionResult {
         double travel, shortening, force;  // m, m (between the end layers), N
     };
     std::vector<Sample> samples;
-    double youngs_modulus = 0, area = 0, length = 0;
+    double youngs_modulus = 0, yield_stress = 0, area = 0, length = 0, spacing = 0;
     double max_plastic_strain = 0;
     double middle_radius = 0;  // at the end, from the middle slice's second moment
     std::size_t particles = 0;
