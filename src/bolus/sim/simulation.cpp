@@ -746,7 +746,8 @@ void Simulation::check_state() const {
              "extreme expansion: the sound speed is too low for the flow");
     fail(i, fmt::format("it left the domain at ({:.4g}, {:.4g}, {:.4g}) m", x[i].x, x[i].y, x[i].z),
          "a leak through a wall (a wall thinner than penalty.range, a gap in a mesh, or normals "
-         "facing away from the fluid: try flip_normals), or a domain box that is too small");
+         "facing away from the fluid: try flip_normals), a chip a fracture threw off (solids), "
+         "or a domain box that is too small");
 }
 
 void Simulation::fail(std::size_t i, const std::string& what, const std::string& cause) const {
