@@ -146,8 +146,8 @@ std::pair<std::vector<Vec3>, std::vector<double>> rates_without_walls(const Clou
     std::vector<double> drho(c.x.size());
     Rates r{a, drho, {}, {}, {}, {}};
     RateWorkspace work;
-    evaluate_rates({c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0}, SolidView{}, pairs, WallView{}, wall_pairs, s, r,
-                   work);
+    evaluate_rates({c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0}, SolidView{}, pairs, WallView{},
+                   wall_pairs, s, r, work);
     return {a, drho};
 }
 }  // namespace

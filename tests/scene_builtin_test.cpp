@@ -14,7 +14,7 @@ namespace bolus {
 namespace {
 
 TEST(SceneBuiltin, TheShippedScenesAreEmbedded) {
-    const std::vector<std::string> expected{"couette", "dam-break", "gummy-squeeze",
+    const std::vector<std::string> expected{"couette",     "dam-break",  "gummy-squeeze",
                                             "hydrostatic", "poiseuille", "sloshing-paddle"};
     const auto names = builtin_scene_names();
     for (const auto& name : expected) {
@@ -59,8 +59,8 @@ TEST(SceneBuiltin, GummySqueezeHasTwoMaterialsAndAProbeRegion) {
     EXPECT_TRUE(c.materials[0].plastic());
     EXPECT_FALSE(c.materials[0].brittle());
     EXPECT_TRUE(c.materials[1].brittle());
-    EXPECT_NEAR(c.materials[1].damage_alpha(), 8 * std::acos(-1.0) * std::pow(45.0, 3) * 1e26 / 1320,
-                1e20);
+    EXPECT_NEAR(c.materials[1].damage_alpha(),
+                8 * std::acos(-1.0) * std::pow(45.0, 3) * 1e26 / 1320, 1e20);
     ASSERT_EQ(c.solids.size(), 1u);
     ASSERT_EQ(c.solids[0].inclusions.size(), 1u);
     EXPECT_EQ(c.solids[0].inclusions[0].material, "candy");

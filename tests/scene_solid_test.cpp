@@ -22,7 +22,9 @@ domain_min = [-0.1, -0.1, -0.1]
 domain_max = [0.1, 0.1, 0.1]
 )";
 
-SceneConfig load(const std::string& text) { return load_scene_text(text, "test.toml", "", {}); }
+SceneConfig load(const std::string& text) {
+    return load_scene_text(text, "test.toml", "", {});
+}
 
 std::string error_of(const std::string& text) {
     try {
@@ -51,8 +53,8 @@ region = { shape = "box", min = [0, 0, 0], max = [0.005, 0.005, 0.005] }
     EXPECT_FALSE(c.materials[0].brittle());
     // Default crack speed: 0.4 of the longitudinal wave speed.
     const auto& m = c.materials[0];
-    EXPECT_NEAR(m.crack_speed, 0.4 * std::sqrt((m.bulk_modulus + 4 * m.shear_modulus / 3) / m.density),
-                1e-12);
+    EXPECT_NEAR(m.crack_speed,
+                0.4 * std::sqrt((m.bulk_modulus + 4 * m.shear_modulus / 3) / m.density), 1e-12);
 }
 
 TEST(SceneSolid, ModuliMustBeExactlyOnePair) {

@@ -33,7 +33,9 @@ SymTensor3 random_tensor(std::mt19937_64& rng, double scale = 1.0) {
 }
 
 // Frobenius norm sqrt(T:T).
-double frob(const SymTensor3& t) { return std::sqrt(double_dot(t)); }
+double frob(const SymTensor3& t) {
+    return std::sqrt(double_dot(t));
+}
 
 double max_abs_diff(const SymTensor3& a, const SymTensor3& b) {
     return std::max({std::abs(a.xx - b.xx), std::abs(a.yy - b.yy), std::abs(a.zz - b.zz),
@@ -56,7 +58,9 @@ SymTensor3 as_sym(const Mat3& m) {
 }
 
 // R T R^T with full 3x3 products.
-SymTensor3 rotate(const Mat3& r, const SymTensor3& t) { return as_sym(r * to_mat3(t) * transpose(r)); }
+SymTensor3 rotate(const Mat3& r, const SymTensor3& t) {
+    return as_sym(r * to_mat3(t) * transpose(r));
+}
 
 // Plain triple loop A B, independent of Mat3's operator*.
 Mat3 matmul(const Mat3& a, const Mat3& b) {
@@ -407,7 +411,8 @@ TEST(Damage, CapMonotonicityAndNoGrowth) {
     EXPECT_DOUBLE_EQ(grow_damage(0.2, 0.0, alpha, m, 5, 10, 1e-3), 0.2);
     EXPECT_DOUBLE_EQ(grow_damage(0.2, -1e-2, alpha, m, 5, 10, 1e-3), 0.2);
     double idle = 0.2;
-    for (int i = 0; i < 100000; ++i) idle = grow_damage(idle, i % 2 ? 0.0 : -1e-3, alpha, m, 5, 10, 1e-3);
+    for (int i = 0; i < 100000; ++i)
+        idle = grow_damage(idle, i % 2 ? 0.0 : -1e-3, alpha, m, 5, 10, 1e-3);
     EXPECT_DOUBLE_EQ(idle, 0.2);
     EXPECT_EQ(grow_damage(0.2, 1e-2, alpha, m, 0, 10, 1e-3), 0.2);
     EXPECT_EQ(grow_damage(0.0, 1e-2, alpha, m, 0, 0, 1e-3), 0.0);
@@ -541,11 +546,12 @@ TEST(Flaws, GroupInvariants) {
         std::vector<double> probes{0.0, s.front() * 0.999, 1e30};
         for (const double th : s) probes.push_back(th), probes.push_back(th * 1.0001);
         for (const double eps : probes) {
-            const int expected =
-                static_cast<int>(std::count_if(s.begin(), s.end(), [&](double th) { return th <= eps; }));
+            const int expected = static_cast<int>(
+                std::count_if(s.begin(), s.end(), [&](double th) { return th <= eps; }));
             EXPECT_EQ(t.active(id, eps), expected) << id << " " << eps;
         }
-        EXPECT_EQ(t.active(id, s.front()), 1 + static_cast<int>(std::count(s.begin() + 1, s.end(), s.front())));
+        EXPECT_EQ(t.active(id, s.front()),
+                  1 + static_cast<int>(std::count(s.begin() + 1, s.end(), s.front())));
         EXPECT_EQ(t.active(id, 1e30), t.total(id));
     }
 }
@@ -625,7 +631,8 @@ TEST(Flaws, SeedReproducibilityAndGroups) {
     EXPECT_EQ(sum, g.size());
     double weakest_even = INFINITY, weakest_odd = INFINITY;
     for (std::uint32_t i = 0; i < 2 * N; ++i)
-        (i % 2 ? weakest_odd : weakest_even) = std::min(i % 2 ? weakest_odd : weakest_even, g.of(i)[0]);
+        (i % 2 ? weakest_odd : weakest_even) =
+            std::min(i % 2 ? weakest_odd : weakest_even, g.of(i)[0]);
     EXPECT_NEAR(weakest_even, std::pow(1 / (1e22 * 1e-6), 1.0 / 9), 1e-12);
     EXPECT_NEAR(weakest_odd, std::pow(1 / (1e21 * 2e-6), 1.0 / 6), 1e-12);
     for (std::uint32_t id = 2 * N; id < 2 * N + 5; ++id) EXPECT_TRUE(g.of(id).empty());
@@ -662,7 +669,8 @@ TEST(ArtificialStress, TensilePrincipalPart) {
     const SymTensor3 d{s1, s2, s3, 0, 0, 0};
     const SymTensor3 expected_d{-eps * s1, 0, -eps * s3, 0, 0, 0};
     EXPECT_LE(max_abs_diff(artificial_stress(d, eps), expected_d), 1e-14);
-    const Vec3 axes[] = {{0, 0, 1}, {1, 0, 0}, normalized(Vec3{1, 1, 1}), normalized(Vec3{-0.3, 2, 0.8})};
+    const Vec3 axes[] = {
+        {0, 0, 1}, {1, 0, 0}, normalized(Vec3{1, 1, 1}), normalized(Vec3{-0.3, 2, 0.8})};
     for (const Vec3& axis : axes) {
         for (const double angle : {0.3, 1.0, 2.5}) {
             const Mat3 r = rotation_about_axis(axis, angle);
@@ -675,7 +683,8 @@ TEST(ArtificialStress, TensilePrincipalPart) {
 
 // f_ab^n: 1 at r = dx, (w/w_dx)^n otherwise.
 TEST(ArtificialStress, Factor) {
-    for (const double w_dx : {1.0, 49.0, 3.7e5}) EXPECT_DOUBLE_EQ(artificial_stress_factor(w_dx, 1 / w_dx, 4), 1.0);
+    for (const double w_dx : {1.0, 49.0, 3.7e5})
+        EXPECT_DOUBLE_EQ(artificial_stress_factor(w_dx, 1 / w_dx, 4), 1.0);
     EXPECT_DOUBLE_EQ(artificial_stress_factor(0.5, 1.0, 4), 0.0625);
     EXPECT_DOUBLE_EQ(artificial_stress_factor(3.0, 0.5, 3), 3.375);
     EXPECT_EQ(artificial_stress_factor(0.0, 2.0, 4), 0.0);
@@ -697,5 +706,6 @@ TEST(ArtificialViscosity, SignAndValue) {
     EXPECT_GT(monaghan_viscosity(-2e-3, 1e-4, 1e-8, 0.01, 50, 1000, p),
               monaghan_viscosity(-1e-3, 1e-4, 1e-8, 0.01, 50, 1000, p));
     // The beta term alone is still positive.
-    EXPECT_GT(monaghan_viscosity(-1e-3, 1e-4, 1e-8, 0.01, 50, 1000, ArtificialViscosity{0.0, 2.0}), 0.0);
+    EXPECT_GT(monaghan_viscosity(-1e-3, 1e-4, 1e-8, 0.01, 50, 1000, ArtificialViscosity{0.0, 2.0}),
+              0.0);
 }

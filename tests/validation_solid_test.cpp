@@ -16,7 +16,9 @@ void expect_passes(const CaseResult& r) {
 }
 }  // namespace
 
-TEST(ValidationSolid, ElasticSqueezeSlope) { expect_passes(elastic_squeeze_case(CaseSize::quick)); }
+TEST(ValidationSolid, ElasticSqueezeSlope) {
+    expect_passes(elastic_squeeze_case(CaseSize::quick));
+}
 
 TEST(ValidationSolid, BrittleBar) {
     for (const CaseResult& r : brittle_bar_cases(CaseSize::quick)) expect_passes(r);
@@ -34,4 +36,6 @@ TEST(ValidationSolid, DISABLED_RubberRings) {
 }
 
 // Known failure, kept visible: the force falls 6-12 % below sigma_y A0 L0 / L.
-TEST(ValidationSolid, DISABLED_PlasticSqueeze) { expect_passes(plastic_squeeze_case(CaseSize::quick)); }
+TEST(ValidationSolid, DISABLED_PlasticSqueeze) {
+    expect_passes(plastic_squeeze_case(CaseSize::quick));
+}

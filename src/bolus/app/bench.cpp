@@ -133,8 +133,10 @@ int run_benchmark(const std::string& name, const BenchOptions& options) {
         const SceneConfig& sc = sim.scene();
         const double c = sim.materials()[0].sound_speed();
         const double h = sim.smoothing_length();
-        fmt::print("time step limits: eq. 13 {:.3g} s (0.5 h / c, c = {:.1f} m/s), wall penalty {:.3g} s\n",
-                   sc.solid_courant * h / c, c, sim.penalty_time_step());
+        fmt::print(
+            "time step limits: eq. 13 {:.3g} s (0.5 h / c, c = {:.1f} m/s), wall penalty {:.3g} "
+            "s\n",
+            sc.solid_courant * h / c, c, sim.penalty_time_step());
     }
     return 0;
 }

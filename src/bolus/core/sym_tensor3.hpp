@@ -31,10 +31,18 @@ struct SymTensor3 {
     }
 };
 
-constexpr SymTensor3 operator+(SymTensor3 a, const SymTensor3& b) { return a += b; }
-constexpr SymTensor3 operator-(SymTensor3 a, const SymTensor3& b) { return a -= b; }
-constexpr SymTensor3 operator*(double s, SymTensor3 a) { return a *= s; }
-constexpr SymTensor3 operator*(SymTensor3 a, double s) { return a *= s; }
+constexpr SymTensor3 operator+(SymTensor3 a, const SymTensor3& b) {
+    return a += b;
+}
+constexpr SymTensor3 operator-(SymTensor3 a, const SymTensor3& b) {
+    return a -= b;
+}
+constexpr SymTensor3 operator*(double s, SymTensor3 a) {
+    return a *= s;
+}
+constexpr SymTensor3 operator*(SymTensor3 a, double s) {
+    return a *= s;
+}
 
 // T . v
 constexpr Vec3 operator*(const SymTensor3& t, const Vec3& v) {
@@ -42,7 +50,9 @@ constexpr Vec3 operator*(const SymTensor3& t, const Vec3& v) {
             t.xz * v.x + t.yz * v.y + t.zz * v.z};
 }
 
-constexpr double trace(const SymTensor3& t) { return t.xx + t.yy + t.zz; }
+constexpr double trace(const SymTensor3& t) {
+    return t.xx + t.yy + t.zz;
+}
 
 // T - tr(T)/3 I
 constexpr SymTensor3 deviator(const SymTensor3& t) {
@@ -57,7 +67,11 @@ constexpr double double_dot(const SymTensor3& t) {
 
 // The symmetric part (A + A^T) / 2 of a full matrix.
 constexpr SymTensor3 symmetric_part(const Mat3& a) {
-    return {a(0, 0), a(1, 1), a(2, 2), 0.5 * (a(0, 1) + a(1, 0)), 0.5 * (a(0, 2) + a(2, 0)),
+    return {a(0, 0),
+            a(1, 1),
+            a(2, 2),
+            0.5 * (a(0, 1) + a(1, 0)),
+            0.5 * (a(0, 2) + a(2, 0)),
             0.5 * (a(1, 2) + a(2, 1))};
 }
 

@@ -83,9 +83,8 @@ inline void add_reaction(RateWorkspace::Accumulator& acc, std::uint32_t body, Ve
 
 template <SmoothingKernel K, bool Periodic, bool Diffusion, bool Xsph, bool Solids>
 void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
-              const NeighbourLists& pairs, const WallView& w,
-              const NeighbourLists& wall_pairs, const RateSettings& s, Rates& out,
-              RateWorkspace& work) {
+              const NeighbourLists& pairs, const WallView& w, const NeighbourLists& wall_pairs,
+              const RateSettings& s, Rates& out, RateWorkspace& work) {
     const double support2 = kernel.support() * kernel.support();
     const double eta2 = 0.01 * s.h * s.h;
     const double xi = K::cleary_xi;
@@ -116,24 +115,22 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     const double h = s.h;
 
     // A pair with a solid in it (rates.hpp): adds to a_i, a_j and the velocity gradients.
-    auto solid_pair = [&](const RateWorkspace::SolidState& ti,
-                          const RateWorkspace::SolidState& tj,
+    auto solid_pair = [&](const RateWorkspace::SolidState& ti, const RateWorkspace::SolidState& tj,
                           const RateWorkspace::PairState& si, const RateWorkspace::PairState& sj,
-                          std::uint32_t i, std::uint32_t j,
-                          const Vec3& r, double r2, double F, const Vec3& vij, double v_dot_r,
-                          Vec3& a_i, Vec3& a_j, Mat3& grad_i, Mat3& grad_j, SymTensor3& moment_i,
-                          SymTensor3& moment_j) {
+                          std::uint32_t i, std::uint32_t j, const Vec3& r, double r2, double F,
+                          const Vec3& vij, double v_dot_r, Vec3& a_i, Vec3& a_j, Mat3& grad_i,
+                          Mat3& grad_j, SymTensor3& moment_i, SymTensor3& moment_j) {
         if (ti.bond == tj.bond && ti.bond >= 0) {
             // Bonded: eq. 6 with Gray's artificial stress and Monaghan's viscosity.
             SymTensor3 T = ti.stress + tj.stress;
             if (artificial_stress && (ti.tensile | tj.tensile)) {
-                const double f = artificial_stress_factor(kernel.value(std::sqrt(r2)),
-                                                          inverse_w_dx, stress_exponent);
+                const double f = artificial_stress_factor(kernel.value(std::sqrt(r2)), inverse_w_dx,
+                                                          stress_exponent);
                 T += f * (artificial[i] + artificial[j]);
             }
-            const double pi = monaghan_viscosity(v_dot_r, r2, eta2, h,
-                                                 0.5 * (ti.sound_speed + tj.sound_speed),
-                                                 0.5 * (si.rho + sj.rho), av);
+            const double pi =
+                monaghan_viscosity(v_dot_r, r2, eta2, h, 0.5 * (ti.sound_speed + tj.sound_speed),
+                                   0.5 * (si.rho + sj.rho), av);
             const Vec3 push = F * (T * r - pi * r);  // (T - Pi I) . grad_a W
             a_i += sj.m * push;
             a_j -= si.m * push;
@@ -158,9 +155,9 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         // Unbonded: each side pushes with its pressure (tension dropped for solids).
         double bracket = ti.contact + tj.contact;
         if (!ti.fluid && !tj.fluid) {
-            bracket += monaghan_viscosity(v_dot_r, r2, eta2, h,
-                                          0.5 * (ti.sound_speed + tj.sound_speed),
-                                          0.5 * (si.rho + sj.rho), av);
+            bracket +=
+                monaghan_viscosity(v_dot_r, r2, eta2, h, 0.5 * (ti.sound_speed + tj.sound_speed),
+                                   0.5 * (si.rho + sj.rho), av);
         } else {
             const double mu_fluid = ti.fluid ? si.mu : sj.mu;  // eq. 2 with the fluid's mu
             bracket -= xi * 2 * mu_fluid * v_dot_r / (si.rho * sj.rho * (r2 + eta2));
@@ -223,8 +220,9 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 if constexpr (Solids) {
                     const RateWorkspace::SolidState& tj = solid[j];
                     if (!(ti.fluid & tj.fluid)) {
-                        solid_pair(ti, tj, si, sj, static_cast<std::uint32_t>(i), j, r, r2, F, vij, v_dot_r, a_i, a[j], grad_i,
-                                   grad[j], moment_i, correct_gradient ? moment[j] : no_moment);
+                        solid_pair(ti, tj, si, sj, static_cast<std::uint32_t>(i), j, r, r2, F, vij,
+                                   v_dot_r, a_i, a[j], grad_i, grad[j], moment_i,
+                                   correct_gradient ? moment[j] : no_moment);
                         continue;
                     }
                 }
@@ -252,7 +250,8 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                     // Frictionless contact, the penalty at the solid's own sound speed.
                     wall_viscosity = 0;
                     const double c = ti.sound_speed;
-                    penalty.strength = s.penalty.strength * (c * c) / (s.sound_speed * s.sound_speed);
+                    penalty.strength =
+                        s.penalty.strength * (c * c) / (s.sound_speed * s.sound_speed);
                 }
             }
             // This particle's reaction on the current wall body: the force and its moment
@@ -397,8 +396,7 @@ void evaluate_rates(const ParticleView& particles, const SolidView& solids,
     const Flags flags{settings.box.any(), settings.density_diffusion > 0, settings.xsph > 0,
                       solids.any()};
     visit_kernel(settings.kernel, settings.h, [&](const auto kernel) {
-        dispatch(kernel, flags, particles, solids, pairs, walls, wall_pairs, settings, rates,
-                 work);
+        dispatch(kernel, flags, particles, solids, pairs, walls, wall_pairs, settings, rates, work);
     });
 }
 

@@ -81,7 +81,7 @@ struct RateSettings {
 struct Rates {
     std::span<Vec3> acceleration;
     std::span<double> density_rate;
-    std::span<Vec3> xsph_drift;  // filled only when settings.xsph > 0
+    std::span<Vec3> xsph_drift;   // filled only when settings.xsph > 0
     std::span<Mat3> stress_rate;  // dS/dt (eq. 10) of solid particles; filled when there are solids
     // Reaction on each wall body (the negative of what its samples did to the particles).
     std::vector<Vec3> wall_force, wall_torque;
@@ -97,17 +97,17 @@ struct RateWorkspace {
     };
     // What a pair needs of a particle's solid state (all particles when there are solids).
     struct SolidState {
-        SymTensor3 stress;      // sigma / rho^2, tension of damaged particles removed
-        double contact;         // P+ / rho^2 for solids, P / rho^2 for fluid: unbonded pairs
+        SymTensor3 stress;  // sigma / rho^2, tension of damaged particles removed
+        double contact;     // P+ / rho^2 for solids, P / rho^2 for fluid: unbonded pairs
         double sound_speed;
-        double volume;          // m / rho
-        std::int32_t bond;      // body of an intact solid particle; -1 fluid, -2 broken
-        std::int16_t fluid;     // 1 for fluid
-        std::int16_t tensile;   // 1 when its artificial stress is not zero
+        double volume;         // m / rho
+        std::int32_t bond;     // body of an intact solid particle; -1 fluid, -2 broken
+        std::int16_t fluid;    // 1 for fluid
+        std::int16_t tensile;  // 1 when its artificial stress is not zero
     };
     // One thread's sums of the symmetric pair terms.
     struct Accumulator {
-        std::vector<Mat3> velocity_gradient;     // solids
+        std::vector<Mat3> velocity_gradient;      // solids
         std::vector<SymTensor3> gradient_moment;  // solids, with gradient_correction
         std::vector<Vec3> acceleration, drift;
         std::vector<double> density_rate;
@@ -124,7 +124,8 @@ struct RateWorkspace {
 // evaluation. Each thread sums into its own buffer and the buffers are added in thread order:
 // the result is the same for the same thread count.
 void evaluate_rates(const ParticleView& particles, const SolidView& solids,
-                    const NeighbourLists& pairs, const WallView& walls, const NeighbourLists& wall_pairs,
-                    const RateSettings& settings, Rates& rates, RateWorkspace& work);
+                    const NeighbourLists& pairs, const WallView& walls,
+                    const NeighbourLists& wall_pairs, const RateSettings& settings, Rates& rates,
+                    RateWorkspace& work);
 
 }  // namespace bolus

@@ -153,7 +153,7 @@ struct SceneConfig {
     // [solid_numerics]
     ArtificialViscosity artificial_viscosity{};
     ArtificialStress artificial_stress{};
-    double solid_courant = 0.5;  // eq. 13's factor
+    double solid_courant = 0.5;       // eq. 13's factor
     bool gradient_correction = true;  // the velocity gradient made exact for linear fields
     int fragment_min_particles = 5;
 

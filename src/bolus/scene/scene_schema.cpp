@@ -325,25 +325,60 @@ Table material_table() {
     t.params.push_back(
         s::number("density").with_default(d.density).with_unit("kg/m^3").above(0).describe(
             "The rest density rho0."));
-    t.params.push_back(s::number("bulk_modulus").optional().with_unit("Pa").above(0).describe(
-        "The bulk modulus K; the sound speed is sqrt(K / rho0) (eq. 8)."));
-    t.params.push_back(s::number("shear_modulus").optional().with_unit("Pa").above(0).describe(
-        "The shear modulus G."));
-    t.params.push_back(s::number("youngs_modulus").optional().with_unit("Pa").above(0).describe(
-        "Young's modulus E, instead of K and G."));
-    t.params.push_back(s::number("poisson_ratio").optional().with_unit("1").above(-1).below(0.5).describe(
-        "Poisson's ratio nu, with `youngs_modulus`."));
-    t.params.push_back(s::number("yield_stress").optional().with_unit("Pa").above(0).describe(
-        "The von Mises yield stress sigma_y; left out, the material stays elastic."));
-    t.params.push_back(s::number("hardening").with_default(d.hardening).with_unit("Pa").at_least(0).describe(
-        "The linear hardening modulus H (eq. 16); 0 is perfectly plastic."));
-    t.params.push_back(s::number("flaw_density").optional().with_unit("1/m^3").above(0).describe(
-        "The Weibull flaw density k (eq. 20); left out, the material does not fracture."));
-    t.params.push_back(s::number("weibull_modulus").with_default(d.weibull_modulus).with_unit("1").above(0).describe(
-        "The Weibull modulus m."));
-    t.params.push_back(s::number("crack_speed").optional().with_unit("m/s").above(0).describe(
-        "The crack growth speed C_g (eq. 20); default 0.4 of the longitudinal wave speed "
-        "sqrt((K + 4 G / 3) / rho0) (Benz & Asphaug 1994)."));
+    t.params.push_back(
+        s::number("bulk_modulus")
+            .optional()
+            .with_unit("Pa")
+            .above(0)
+            .describe("The bulk modulus K; the sound speed is sqrt(K / rho0) (eq. 8)."));
+    t.params.push_back(s::number("shear_modulus")
+                           .optional()
+                           .with_unit("Pa")
+                           .above(0)
+                           .describe("The shear modulus G."));
+    t.params.push_back(s::number("youngs_modulus")
+                           .optional()
+                           .with_unit("Pa")
+                           .above(0)
+                           .describe("Young's modulus E, instead of K and G."));
+    t.params.push_back(s::number("poisson_ratio")
+                           .optional()
+                           .with_unit("1")
+                           .above(-1)
+                           .below(0.5)
+                           .describe("Poisson's ratio nu, with `youngs_modulus`."));
+    t.params.push_back(
+        s::number("yield_stress")
+            .optional()
+            .with_unit("Pa")
+            .above(0)
+            .describe("The von Mises yield stress sigma_y; left out, the material stays elastic."));
+    t.params.push_back(
+        s::number("hardening")
+            .with_default(d.hardening)
+            .with_unit("Pa")
+            .at_least(0)
+            .describe("The linear hardening modulus H (eq. 16); 0 is perfectly plastic."));
+    t.params.push_back(
+        s::number("flaw_density")
+            .optional()
+            .with_unit("1/m^3")
+            .above(0)
+            .describe(
+                "The Weibull flaw density k (eq. 20); left out, the material does not fracture."));
+    t.params.push_back(s::number("weibull_modulus")
+                           .with_default(d.weibull_modulus)
+                           .with_unit("1")
+                           .above(0)
+                           .describe("The Weibull modulus m."));
+    t.params.push_back(
+        s::number("crack_speed")
+            .optional()
+            .with_unit("m/s")
+            .above(0)
+            .describe(
+                "The crack growth speed C_g (eq. 20); default 0.4 of the longitudinal wave speed "
+                "sqrt((K + 4 G / 3) / rho0) (Benz & Asphaug 1994)."));
     return t;
 }
 
@@ -357,10 +392,11 @@ Table solid_table() {
                            .with_default(d.initial_velocity)
                            .with_unit("m/s")
                            .describe("The velocity of every particle at t = 0."));
-    t.params.push_back(s::vec3("angular_velocity")
-                           .with_default(d.angular_velocity)
-                           .with_unit("rad/s")
-                           .describe("An initial spin omega: v = v0 + omega x (x - rotation_center)."));
+    t.params.push_back(
+        s::vec3("angular_velocity")
+            .with_default(d.angular_velocity)
+            .with_unit("rad/s")
+            .describe("An initial spin omega: v = v0 + omega x (x - rotation_center)."));
     t.params.push_back(s::vec3("rotation_center")
                            .with_default(d.rotation_center)
                            .with_unit("m")
@@ -379,8 +415,9 @@ Table solid_table() {
     t.params.push_back(s::table_list("inclusion", std::move(inclusion))
                            .describe("Parts of another material (later ones win)."));
     Table clamp;
-    clamp.doc = "Particles held at a constant velocity (a grip); probes.csv reports the force "
-                "that holds them.";
+    clamp.doc =
+        "Particles held at a constant velocity (a grip); probes.csv reports the force "
+        "that holds them.";
     clamp.params.push_back(s::table("region", region_table()).describe("The clamped region."));
     clamp.params.push_back(s::vec3("velocity")
                                .with_default(Vec3{0, 0, 0})
@@ -546,11 +583,12 @@ Table build_scene_schema() {
                              "for linear fields (Randles & Libersky 1996): without it a free "
                              "surface is too soft (a compressed cylinder's stiffness is 0.93 E "
                              "instead of 1.01 E); false gives the paper's plain sums."));
-    add(solid, s::integer("fragment_min_particles")
-                   .with_default(d.fragment_min_particles)
-                   .at_least(1)
-                   .at_most(1000000)
-                   .describe("Connected pieces with fewer particles count as dust, not fragments."));
+    add(solid,
+        s::integer("fragment_min_particles")
+            .with_default(d.fragment_min_particles)
+            .at_least(1)
+            .at_most(1000000)
+            .describe("Connected pieces with fewer particles count as dust, not fragments."));
 
     Table output;
     add(output,
@@ -665,8 +703,8 @@ class Converter {
         std::map<std::string, std::string> material_at;  // name -> location
         for (const auto& m : root.table_list("material")) {
             c.materials.push_back(material(m));
-            auto [it, fresh] = material_at.emplace(c.materials.back().name,
-                                                   s::location(m.where("name")));
+            auto [it, fresh] =
+                material_at.emplace(c.materials.back().name, s::location(m.where("name")));
             if (!fresh)
                 errors_.error(m.where("name"), m.path("name"),
                               fmt::format("duplicate material name \"{}\", already used at {}",
@@ -677,9 +715,11 @@ class Converter {
             if (material_at.count(name)) return;
             std::vector<std::string> names;
             for (const auto& m : c.materials) names.push_back(m.name);
-            std::string hint = names.empty() ? "no [[material]] is declared"
-                                             : fmt::format("the materials are: {}", fmt::join(names, ", "));
-            if (auto near = s::closest_match(name, names)) hint = fmt::format("did you mean \"{}\"?", *near);
+            std::string hint = names.empty()
+                                   ? "no [[material]] is declared"
+                                   : fmt::format("the materials are: {}", fmt::join(names, ", "));
+            if (auto near = s::closest_match(name, names))
+                hint = fmt::format("did you mean \"{}\"?", *near);
             errors_.error(r.where("material"), r.path("material"),
                           fmt::format("unknown material \"{}\" ({})", name, hint));
         };

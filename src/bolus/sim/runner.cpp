@@ -91,7 +91,7 @@ std::vector<double> probe_row(Simulation& sim) {
             is_solid[i] = material[i] >= 0;
             volume[i] = m[i] / rho[i];
         }
-        const StatInput in{st[f.position],  st[f.body],           is_solid,     volume,
+        const StatInput in{st[f.position],  st[f.body],           is_solid,    volume,
                            st[f.von_mises], st[f.plastic_strain], st[f.damage]};
         for (const StatGroup& g : stat_groups(sim)) {
             const SolidStats s = solid_statistics(in, g);

@@ -7,6 +7,7 @@
 #include <limits>
 #include <unordered_set>
 
+#include "bolus/analysis/fragments.hpp"
 #include "bolus/core/error.hpp"
 #include "bolus/core/parallel.hpp"
 #include "bolus/geometry/closest_point.hpp"
@@ -17,7 +18,6 @@
 #include "bolus/geometry/mesh_io.hpp"
 #include "bolus/geometry/mesh_report.hpp"
 #include "bolus/geometry/shapes.hpp"
-#include "bolus/analysis/fragments.hpp"
 #include "bolus/integrate/predictor_corrector.hpp"
 #include "bolus/physics/solid/plasticity.hpp"
 #include "bolus/physics/time_step.hpp"
@@ -119,9 +119,10 @@ Simulation::Simulation(SceneConfig scene) : scene_(std::move(scene)) {
     fill_bodies();
     fill_solids();
     if (store_.size() == 0)
-        throw InputError(fmt::format("{}: the scene has no particles: add a [[fluid]] or a "
-                                     "[[solid]]",
-                                     s.source_file));
+        throw InputError(
+            fmt::format("{}: the scene has no particles: add a [[fluid]] or a "
+                        "[[solid]]",
+                        s.source_file));
 
     settings_.kernel = s.kernel;
     settings_.h = h_;
@@ -201,9 +202,10 @@ std::vector<Vec3> Simulation::body_points(const char* kind, const std::string& n
     const double dx = scene_.spacing;
     std::vector<Vec3> points = clear_of_walls(fill_region(region, dx));
     if (points.empty())
-        throw InputError(fmt::format("{}: {} '{}': its region holds no lattice point at spacing "
-                                     "{} m (is the region smaller than the spacing?)",
-                                     scene_.source_file, kind, name, dx));
+        throw InputError(
+            fmt::format("{}: {} '{}': its region holds no lattice point at spacing "
+                        "{} m (is the region smaller than the spacing?)",
+                        scene_.source_file, kind, name, dx));
     return points;
 }
 
@@ -265,14 +267,17 @@ void Simulation::declare_solid_fields() {
         store_.add<std::int32_t>({"active_flaws", "1", "flaws active at the last step (eq. 21)"});
     f_.von_mises = store_.add<double>(
         {"von_mises", "Pa", "von Mises stress sqrt(3/2 S:S) (output frames)", true, false});
-    f_.principal_stress = store_.add<Vec3>(
-        {"principal_stress", "Pa", "principal stresses, ascending, tension positive (output "
-         "frames)", true, false});
+    f_.principal_stress =
+        store_.add<Vec3>({"principal_stress", "Pa",
+                          "principal stresses, ascending, tension positive (output "
+                          "frames)",
+                          true, false});
     f_.fragment = store_.add<std::int32_t>(
-        {"fragment", "1", "fragment number, 0 the largest; -1 fluid or dust (output frames)",
-         true, false}, -1);
-    f_.clamped =
-        store_.add<std::int32_t>({"clamped", "1", "clamp number + 1 of a held particle, 0 for a free one", false});
+        {"fragment", "1", "fragment number, 0 the largest; -1 fluid or dust (output frames)", true,
+         false},
+        -1);
+    f_.clamped = store_.add<std::int32_t>(
+        {"clamped", "1", "clamp number + 1 of a held particle, 0 for a free one", false});
 }
 
 void Simulation::fill_solids() {
@@ -320,7 +325,8 @@ void Simulation::fill_solids() {
             const std::size_t i = first + k;
             const SolidMaterial& sm = materials_[point_material[k]];
             x[i] = points[k];
-            v[i] = solid.initial_velocity + cross(solid.angular_velocity, points[k] - solid.rotation_center);
+            v[i] = solid.initial_velocity +
+                   cross(solid.angular_velocity, points[k] - solid.rotation_center);
             if (clamped[k]) v[i] = clamps_[clamped[k] - 1].velocity;
             rho[i] = sm.density;
             m[i] = sm.density * volume;
@@ -547,10 +553,10 @@ void Simulation::step() {
         parallel_for(n, [&](std::size_t i) {
             const std::int32_t m = material[i];
             if (m < 0 || !materials_[m].plastic()) return;
-            half_stress_[i] = to_mat3(radial_return(symmetric_part(half_stress_[i]), yield[i],
-                                                    materials_[m].shear_modulus,
-                                                    materials_[m].hardening)
-                                          .stress);
+            half_stress_[i] =
+                to_mat3(radial_return(symmetric_part(half_stress_[i]), yield[i],
+                                      materials_[m].shear_modulus, materials_[m].hardening)
+                            .stress);
         });
         hold_clamped(half_velocity_);
     }
@@ -677,9 +683,9 @@ Simulation::FragmentReport Simulation::update_derived_fields() {
         volume[i] = m[i] / rho[i];
     }
     const FragmentInput in{store_[f_.position], store_[f_.body], damage, volume, is_solid};
-    const FragmentSummary f =
-        label_fragments(in, pairs_, support_, box_,
-                        static_cast<std::size_t>(scene_.fragment_min_particles), store_[f_.fragment]);
+    const FragmentSummary f = label_fragments(
+        in, pairs_, support_, box_, static_cast<std::size_t>(scene_.fragment_min_particles),
+        store_[f_.fragment]);
     report.count = f.count;
     report.largest_fraction = f.largest_fraction;
     report.dust_volume = f.dust_volume;
@@ -779,9 +785,9 @@ double Simulation::elastic_energy() const {
     return parallel_sum(material.size(), [&](std::size_t i) {
         const std::int32_t mi = material[i];
         if (mi < 0) return 0.0;
-        return m[i] / rho[i] * elastic_energy_density(p[i], symmetric_part(S[i]),
-                                                      materials_[mi].bulk_modulus,
-                                                      materials_[mi].shear_modulus);
+        return m[i] / rho[i] *
+               elastic_energy_density(p[i], symmetric_part(S[i]), materials_[mi].bulk_modulus,
+                                      materials_[mi].shear_modulus);
     });
 }
 

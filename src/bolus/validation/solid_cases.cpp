@@ -400,8 +400,8 @@ namespace {
 
 CaseResult relative(std::string name, std::string quantity, double measured, double reference,
                     double tolerance_percent, std::string detail) {
-    const double error = reference != 0 ? 100 * std::abs(measured - reference) / std::abs(reference)
-                                        : 1e300;
+    const double error =
+        reference != 0 ? 100 * std::abs(measured - reference) / std::abs(reference) : 1e300;
     return {std::move(name), std::move(quantity), error, tolerance_percent, "%", std::move(detail)};
 }
 
@@ -448,8 +448,8 @@ std::vector<CaseResult> rings_cases(CaseSize size) {
                                    with.right_velocity, with.particles, with.steps)});
         out.push_back({"rings", "momentum drift |sum m v| / sum m|v0|", with.momentum_error, 1e-12,
                        "", "the pair forces are antisymmetric: round-off only"});
-        out.push_back({"rings", "energy change (kinetic + elastic)",
-                       100 * with.worst_energy_error, 2, "%",
+        out.push_back({"rings", "energy change (kinetic + elastic)", 100 * with.worst_energy_error,
+                       2, "%",
                        fmt::format("final {:+.2f} %, worst {:.2f} %", 100 * with.final_energy_error,
                                    100 * with.worst_energy_error)});
         const bool differs = !without.failure.empty() || without.fragments != with.fragments;
@@ -496,7 +496,11 @@ CaseResult plastic_squeeze_case(CaseSize size) {
             at = reduction;
         }
     }
-    return {"plastic-squeeze", "force vs sigma_y A0 L0 / L, 3-30 % reduction", worst, 5, "%",
+    return {"plastic-squeeze",
+            "force vs sigma_y A0 L0 / L, 3-30 % reduction",
+            worst,
+            5,
+            "%",
             fmt::format("worst at {:.0f} % height reduction; max plastic strain {:.2f}; {} "
                         "particles, {} steps",
                         100 * at, c.max_plastic_strain, c.particles, c.steps)};
@@ -521,10 +525,10 @@ std::vector<CaseResult> brittle_bar_cases(CaseSize size) {
         const bool falls = mean_load[0] > mean_load[1] && mean_load[1] > mean_load[2];
         out.push_back({"brittle-bar", "failure load falls as flaw density k rises",
                        falls ? 0.0 : 1.0, 0, "", "mean peak load over seeds 1-3: " + loads});
-        out.push_back({"brittle-bar", "fewest pieces at k >= 1e26 (at least 2 wanted)",
-                       min_fragments >= 2 ? 0.0 : 1.0, 0, "",
-                       fmt::format("fewest fragments over k 1e26, 1e28 and three seeds: {}",
-                                   min_fragments)});
+        out.push_back(
+            {"brittle-bar", "fewest pieces at k >= 1e26 (at least 2 wanted)",
+             min_fragments >= 2 ? 0.0 : 1.0, 0, "",
+             fmt::format("fewest fragments over k 1e26, 1e28 and three seeds: {}", min_fragments)});
         const BrittleBarResult a = validate_brittle_bar(size, 1e26, 7);
         const BrittleBarResult b = validate_brittle_bar(size, 1e26, 7);
         const bool same = a.peak_load == b.peak_load && a.mean_damage == b.mean_damage &&
@@ -538,9 +542,10 @@ std::vector<CaseResult> brittle_bar_cases(CaseSize size) {
 
 std::vector<CaseResult> validate_solids(CaseSize size) {
     std::vector<CaseResult> out = plate_cases(size);
-    for (auto&& group : {rings_cases(size), std::vector<CaseResult>{elastic_squeeze_case(size),
-                                                                     plastic_squeeze_case(size)},
-                         brittle_bar_cases(size)})
+    for (auto&& group :
+         {rings_cases(size),
+          std::vector<CaseResult>{elastic_squeeze_case(size), plastic_squeeze_case(size)},
+          brittle_bar_cases(size)})
         out.insert(out.end(), group.begin(), group.end());
     return out;
 }

@@ -40,7 +40,7 @@ struct RingsResult {
     double largest_fraction = 0;
     double momentum_error = 0;  // max over steps of |sum m v| / sum m |v|(0)
     double worst_energy_error = 0, final_energy_error = 0;  // (KE + elastic) vs t = 0
-    double left_velocity = 0, right_velocity = 0;             // mean x velocity at the end
+    double left_velocity = 0, right_velocity = 0;           // mean x velocity at the end
     std::string failure;  // the numerical failure that stopped the run, if any
 };
 RingsResult validate_rubber_rings(CaseSize size, double artificial_stress);

@@ -38,7 +38,8 @@ inline double effective_tensile_strain(double max_principal_stress, double bulk_
 }
 
 // Eq. 22: the weakest flaw expected in a particle of volume m_a / rho_a.
-inline double damage_threshold(double particle_volume, double flaw_density, double weibull_modulus) {
+inline double damage_threshold(double particle_volume, double flaw_density,
+                               double weibull_modulus) {
     return std::pow(particle_volume * flaw_density, -1.0 / weibull_modulus);
 }
 

@@ -35,7 +35,8 @@ inline SymTensor3 total_stress(double pressure, const SymTensor3& deviatoric) {
 }
 
 // Eq. 10 with eqs. 11-12 from the velocity gradient (grad_v(i, j) = d v^i / d x^j).
-inline SymTensor3 jaumann_stress_rate(const SymTensor3& S, const Mat3& grad_v, double shear_modulus) {
+inline SymTensor3 jaumann_stress_rate(const SymTensor3& S, const Mat3& grad_v,
+                                      double shear_modulus) {
     const SymTensor3 strain_rate = symmetric_part(grad_v);
     Mat3 spin;
     for (int i = 0; i < 3; ++i)

@@ -14,12 +14,12 @@ namespace bolus {
 
 struct SolidMaterial {
     std::string name = "material";
-    double density = 1200;        // rho0, kg/m^3
-    double bulk_modulus = 1e6;    // K, Pa
-    double shear_modulus = 0.5e6; // G, Pa
+    double density = 1200;         // rho0, kg/m^3
+    double bulk_modulus = 1e6;     // K, Pa
+    double shear_modulus = 0.5e6;  // G, Pa
     // Plasticity: elastic while yield_stress is infinite.
     double yield_stress = std::numeric_limits<double>::infinity();  // sigma_y, Pa
-    double hardening = 0;                                            // H, Pa
+    double hardening = 0;                                           // H, Pa
     // Brittle damage: off while flaw_density is 0.
     double flaw_density = 0;     // k, m^-3
     double weibull_modulus = 9;  // m
@@ -28,7 +28,7 @@ struct SolidMaterial {
     bool plastic() const { return std::isfinite(yield_stress); }
     bool brittle() const { return flaw_density > 0; }
     double sound_speed() const { return solid_sound_speed(bulk_modulus, density); }  // eq. 8
-    double damage_alpha() const {  // eq. 20
+    double damage_alpha() const {                                                    // eq. 20
         return grady_kipp_alpha(crack_speed, flaw_density, weibull_modulus);
     }
     double youngs_modulus() const {

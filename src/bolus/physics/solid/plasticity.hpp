@@ -16,10 +16,12 @@
 
 namespace bolus {
 
-inline double von_mises(const SymTensor3& S) { return std::sqrt(1.5 * double_dot(S)); }
+inline double von_mises(const SymTensor3& S) {
+    return std::sqrt(1.5 * double_dot(S));
+}
 
 struct RadialReturn {
-    SymTensor3 stress;               // S after the return
+    SymTensor3 stress;                // S after the return
     double plastic_strain_increment;  // d eps_p >= 0
     double yield_stress;              // sigma_y after hardening
 };
