@@ -4,17 +4,11 @@
 #include <gtest/gtest.h>
 
 #include "bolus/validation/validation.hpp"
+#include "validation_expect.hpp"
 
 using namespace bolus;
 
-namespace {
-void expect_passes(const CaseResult& r) {
-    EXPECT_TRUE(r.passed()) << r.name << ": " << r.quantity << " = " << r.measured << " " << r.unit
-                            << " > tolerance " << r.tolerance << "\n  " << r.detail;
-    std::printf("%s: %s = %.4g %s (tolerance %.4g)\n  %s\n", r.name.c_str(), r.quantity.c_str(),
-                r.measured, r.unit.c_str(), r.tolerance, r.detail.c_str());
-}
-}  // namespace
+using test_validation::expect_passes;
 
 TEST(ValidationSolid, ElasticSqueezeSlope) {
     expect_passes(elastic_squeeze_case(CaseSize::quick));
