@@ -55,7 +55,14 @@ if(BOLUS_BUILD_TESTS)
   target_link_libraries(bolus_tests PRIVATE bolus_core GTest::gtest GTest::gtest_main)
   target_compile_definitions(bolus_tests PRIVATE
     BOLUS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  gtest_discover_tests(bolus_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # The default suite: everything but the validation cases (a few minutes on two cores).
+  gtest_discover_tests(bolus_tests DISCOVERY_TIMEOUT 60
+    TEST_FILTER "-ValidationFluid.*:ValidationSolid.*" PROPERTIES TIMEOUT 600)
+  # The validation cases at their quick size: minutes each, one at a time (each uses every
+  # core), under the label `validation` (`ctest --preset validation`).
+  gtest_discover_tests(bolus_tests DISCOVERY_TIMEOUT 60
+    TEST_FILTER "ValidationFluid.*:ValidationSolid.*"
+    PROPERTIES TIMEOUT 3600 RUN_SERIAL TRUE LABELS validation)
 endif()
 
 if(BOLUS_BUILD_BENCH)

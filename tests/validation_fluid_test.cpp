@@ -1,4 +1,6 @@
-// The fluid validation cases of `bolus validate fluid`, at their quick size.
+// The fluid validation cases of `bolus validate fluid`, at their quick size. The suites named
+// Validation* carry the ctest label `validation` (minutes each: `ctest --preset validation`);
+// QuickValidation runs in the default suite.
 #include <gtest/gtest.h>
 
 #include "bolus/validation/validation.hpp"
@@ -38,9 +40,10 @@ TEST(ValidationFluid, Couette) {
 TEST(ValidationFluid, PaddleDoesNotLeak) {
     expect_passes(validate_paddle_leak(CaseSize::quick));
 }
-TEST(ValidationFluid, OpenPlateHitFastDoesNotLeak) {
+// Quick enough (seconds) for the default suite.
+TEST(QuickValidation, OpenPlateHitFastDoesNotLeak) {
     expect_passes(validate_open_wall_impact(CaseSize::quick));
 }
-TEST(ValidationFluid, MassConservedExactly) {
+TEST(QuickValidation, MassConservedExactly) {
     expect_passes(validate_mass_conservation(CaseSize::quick));
 }
