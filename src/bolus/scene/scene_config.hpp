@@ -42,6 +42,17 @@ struct MotionConfig {
     bool moving() const;
 };
 
+// A deforming wall (a tongue): linear blend skinning to a chain of spherical joints
+// (motion/skinning.hpp). Joint k rotates the part of the chain beyond it about its rest
+// position by R_k = Rz(angle_z) Ry(angle_y) Rx(angle_x), about the scene's fixed axes.
+struct SkinConfig {
+    std::vector<Vec3> joints;  // rest positions, root first; bone k runs from joint k to k+1
+    Vec3 tip{0, 0, 0};         // where the last bone ends
+    std::vector<std::array<ProfileConfig, 3>> angles;  // per joint, about x, y, z (radians)
+    double weight_power = 4;  // w_k ~ 1 / distance to bone k ^ power, normalised
+    bool enabled() const { return !joints.empty(); }
+};
+
 // A closed region: a primitive, or a closed triangle mesh.
 struct ShapeConfig {
     enum class Kind { box, sphere, cylinder, ellipsoid, torus, mesh };
@@ -116,6 +127,7 @@ struct WallConfig {
     std::vector<std::string> box_open_faces;  // any of "-x","+x","-y","+y","-z","+z"
     bool flip_normals = false;                // the fluid side is where the normals point
     MotionConfig motion;
+    SkinConfig skin;             // a deforming wall: skinned to joints (before `motion`)
     Vec3 torque_point{0, 0, 0};  // torque of the reaction is taken about this point
 };
 

@@ -281,6 +281,35 @@ Table motion_table() {
     return t;
 }
 
+Table skin_table() {
+    const SkinConfig d;
+    Table t;
+    t.doc =
+        "Linear blend skinning to a chain of spherical joints: joint k turns the chain beyond it "
+        "about its rest position by Rz(angle_z) Ry(angle_y) Rx(angle_x) (the scene's axes); "
+        "bone k runs from joint k to joint k+1, the last to `tip`.";
+    Table joint;
+    joint.doc = "One spherical joint, root first.";
+    joint.params.push_back(
+        s::vec3("position").with_unit("m").describe("The joint centre at the rest pose."));
+    const auto angle = profile_table("deg");
+    for (char axis_name : axis_names)
+        joint.params.push_back(
+            s::table(fmt::format("angle_{}", axis_name), angle)
+                .optional()
+                .describe(fmt::format("The joint's rotation about {}; left out, 0.", axis_name)));
+    t.params.push_back(s::table_list("joint", std::move(joint))
+                           .describe("The joints, from the root to the tip (at least one)."));
+    t.params.push_back(s::vec3("tip").with_unit("m").describe("Where the last bone ends."));
+    t.params.push_back(
+        s::number("weight_power")
+            .with_default(d.weight_power)
+            .with_unit("1")
+            .above(0)
+            .describe("Vertex weights fall as 1 / (distance to the bone)^weight_power."));
+    return t;
+}
+
 Table wall_table() {
     const WallConfig d;
     Table t;
@@ -311,6 +340,10 @@ Table wall_table() {
         s::table("motion", motion_table())
             .optional()
             .describe("The wall's prescribed rigid motion; left out, the wall is fixed."));
+    t.params.push_back(s::table("skin", skin_table())
+                           .optional()
+                           .describe("Deforms the wall by skinning to joints (a tongue); with a "
+                                     "`motion` too, the skinned wall is then carried by it."));
     return t;
 }
 
@@ -953,7 +986,24 @@ class Converter {
         w.flip_normals = r.boolean("flip_normals");
         w.torque_point = r.vec3("torque_point");
         if (auto m = r.table("motion")) w.motion = motion(*m);
+        if (auto sk = r.table("skin")) w.skin = skin(*sk);
         return w;
+    }
+
+    SkinConfig skin(const s::Reader& r) {
+        SkinConfig k;
+        for (const auto& j : r.table_list("joint")) {
+            k.joints.push_back(j.vec3("position"));
+            std::array<ProfileConfig, 3> angles;
+            for (std::size_t i = 0; i < 3; ++i)
+                if (auto a = j.table(fmt::format("angle_{}", axis_names[i])))
+                    angles[i] = profile(*a, radians_per_degree);
+            k.angles.push_back(angles);
+        }
+        if (k.joints.empty()) errors_.error(r.where(), r.path(), "a skin needs at least one joint");
+        k.tip = r.vec3("tip");
+        k.weight_power = r.number("weight_power");
+        return k;
     }
 
     std::filesystem::path base_dir_;

@@ -375,6 +375,14 @@ void Simulation::build_walls() {
         body.flip_normals = w.flip_normals;
         body.torque_point = w.torque_point;
         if (w.motion.moving()) body.motion.emplace(w.motion);
+        if (w.skin.enabled()) {
+            try {
+                body.skin.emplace(w.skin, body.rest_mesh.vertices);
+            } catch (const InputError& e) {
+                throw InputError(
+                    fmt::format("{}: wall '{}': {}", scene_.source_file, w.name, e.what()));
+            }
+        }
         walls_.add(std::move(body), wall_sample_spacing());
     }
     wall_view_.body_count = walls_.bodies().size();

@@ -35,7 +35,19 @@ void Walls::add(WallBody body, double spacing) {
 
 void Walls::move_vertices(double t) {
     for (auto& body : bodies_) {
-        if (!body.motion) continue;
+        if (!body.moving()) continue;
+        if (body.skin) {
+            body.skin->deform(t, body.rest_mesh.vertices, body.vertices, body.vertex_velocity);
+            if (!body.motion) continue;
+            // Then carried rigidly: x = R s + ..., v = R s' + the rigid velocity at x.
+            const Pose pose = body.motion->pose(t);
+            for (std::size_t v = 0; v < body.vertices.size(); ++v) {
+                body.vertices[v] = pose.apply(body.vertices[v]);
+                body.vertex_velocity[v] = pose.rotate(body.vertex_velocity[v]) +
+                                          body.motion->velocity_of(body.vertices[v], t);
+            }
+            continue;
+        }
         const Pose pose = body.motion->pose(t);
         for (std::size_t v = 0; v < body.vertices.size(); ++v) {
             body.vertices[v] = pose.apply(body.rest_mesh.vertices[v]);
@@ -75,7 +87,7 @@ void Walls::update_all_samples() {
 double Walls::max_displacement_since_build() const {
     double worst = 0;
     for (const auto& body : bodies_) {
-        if (!body.motion) continue;
+        if (!body.moving()) continue;
         for (std::size_t v = 0; v < body.vertices.size(); ++v)
             worst = std::max(worst, norm2(body.vertices[v] - body.vertices_at_build[v]));
     }

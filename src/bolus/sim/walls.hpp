@@ -1,6 +1,6 @@
 // Wall bodies and their surface samples.
 //
-// A wall body is a triangle mesh (open or closed) that moves rigidly (or, later, deforms).
+// A wall body is a triangle mesh (open or closed) that moves rigidly or deforms (skinning).
 // Its surface is sampled at about the particle spacing; each sample is a triangle and
 // barycentric coordinates, so it follows the mesh wherever its vertices go. Samples carry
 // their position, velocity (for no-slip), unit normal (the side the fluid is on) and the
@@ -20,6 +20,7 @@
 #include "bolus/core/vec3.hpp"
 #include "bolus/geometry/triangle_mesh.hpp"
 #include "bolus/motion/rigid_motion.hpp"
+#include "bolus/motion/skinning.hpp"
 
 namespace bolus {
 
@@ -29,11 +30,14 @@ struct WallBody {
     std::vector<Vec3> vertices;         // current vertex positions
     std::vector<Vec3> vertex_velocity;  // current vertex velocities
     std::optional<RigidMotion> motion;  // none: fixed
+    // A deforming body: skinned to joints first, then carried by `motion` if it has one
+    // (a tongue riding on the lower jaw).
+    std::optional<SkinnedMotion> skin;
     bool flip_normals = false;
     Vec3 torque_point{0, 0, 0};
     std::vector<Vec3> vertices_at_build;  // where the vertices were at the last list build
 
-    bool moving() const { return motion.has_value(); }
+    bool moving() const { return motion.has_value() || skin.has_value(); }
 };
 
 // All wall samples of all bodies, as a structure of arrays.
