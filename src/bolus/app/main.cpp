@@ -1,4 +1,5 @@
-// The `bolus` command line. Exit codes: 0 done, 1 bad input, 2 numerical failure.
+// The `bolus` command line. Exit codes: 0 done, 1 bad input, 2 numerical failure, 3 a sweep in
+// which some variant failed.
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
@@ -6,10 +7,12 @@
 #include <iostream>
 
 #include "bolus/app/bench.hpp"
+#include "bolus/app/sweep.hpp"
 #include "bolus/core/error.hpp"
 #include "bolus/core/parallel.hpp"
 #include "bolus/geometry/mesh_io.hpp"
 #include "bolus/geometry/mesh_report.hpp"
+#include "bolus/render/render_command.hpp"
 #include "bolus/scene/builtin_scenes.hpp"
 #include "bolus/scene/scene_schema.hpp"
 #include "bolus/sim/runner.hpp"
@@ -101,6 +104,56 @@ int main(int argc, char** argv) {
     auto* reference =
         app.add_subcommand("scene-reference", "Print the scene file reference (Markdown)");
 
+    bolus::SweepOptions sweep_options;
+    double sweep_end_time = -1;
+    auto* sweep = app.add_subcommand(
+        "sweep", "Run every [[variant]] of a scene as its own run, a few at a time, and gather "
+                 "their probes (exit 3 when a variant failed)");
+    sweep->add_option("scene", sweep_options.scene,
+                      "Scene file or built-in scene name (see `bolus list`)")
+        ->required();
+    sweep->add_option("--out,-o", sweep_options.out_dir,
+                      "Output folder (default: out/<scene name>-sweep)");
+    sweep->add_option("--jobs", sweep_options.jobs,
+                      "Variants run at once, each with cores / jobs threads (default: 2)")
+        ->check(CLI::PositiveNumber);
+    sweep->add_option("--end-time", sweep_end_time,
+                      "Simulated time to stop every run at, s (overrides simulation.end_time)");
+    sweep->add_option("--set", sweep_options.overrides,
+                      "Override a scene value in every variant (before the variant's own): "
+                      "key=value")
+        ->take_all();
+    sweep->add_option("--only", sweep_options.only, "Run only these variants: --only a,b")
+        ->delimiter(',');
+    sweep->add_flag("--list", sweep_options.list_only,
+                    "Print the variants and their overrides, run nothing");
+    sweep->add_flag("--quiet,-q", sweep_options.quiet, "No progress lines");
+
+    bolus::RenderCommandArgs render_args;
+    double render_time = -1;
+    auto* render = app.add_subcommand(
+        "render", "PNG pictures (front, side, top) of a run's frame or of a scene at t = 0");
+    render->add_option("target", render_args.target,
+                       "Run folder (with run.pvd), scene file or built-in scene name")
+        ->required();
+    render->add_option("--time,-t", render_time, "Frame nearest this time, s (default: the last)");
+    render->add_option("--field,-f", render_args.field,
+                       "Colour by this field (default: von_mises where present, else speed)");
+    render->add_option("--views", render_args.views, "Comma-separated: front, side, top");
+    render->add_option("--out,-o", render_args.out,
+                       "Output folder (default: RUN/images or out/<scene>/images)");
+    render->add_option("--size", render_args.size, "Picture size WIDTHxHEIGHT (default: 800x600)");
+    render->add_option("--range", render_args.range,
+                       "Colour range MIN,MAX (default: the field's own)");
+    render->add_option("--map", render_args.map, "Colour map: viridis (default) or coolwarm");
+    render->add_option("--box", render_args.box,
+                       "Fixed framing XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX, m (default: fit)");
+    render->add_option("--cut", render_args.cut, "Only a slab AXIS=MIN,MAX, e.g. y=-0.001,0.001");
+    render->add_flag("--walls-hide-particles", render_args.walls_hide_particles,
+                     "Walls in front of particles hide them (default: particles on top)");
+    render->add_option("--set", render_args.overrides, "Override a scene value: key=value")
+        ->take_all();
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -135,6 +188,14 @@ int main(int argc, char** argv) {
             report.units_explanation = raw.units_explanation;
             fmt::print("{}", bolus::format_report(report));
             return 0;
+        }
+        if (*sweep) {
+            if (sweep_end_time > 0) sweep_options.end_time = sweep_end_time;
+            return bolus::run_sweep(sweep_options);  // 0 all ok, 3 some variant failed
+        }
+        if (*render) {
+            if (render_time >= 0) render_args.time = render_time;
+            return bolus::run_render_command(render_args);
         }
         if (*reference) {
             fmt::print("{}", bolus::scene_reference_markdown());

@@ -74,11 +74,16 @@ void prepare_solid_state(const ParticleView& p, const SolidView& sv, const RateS
 // Adds one particle's reaction on wall body `body` to the thread's totals: the torque about
 // the body's torque point p is sum (x_k - p) x F_k = moment - p x force. Values, not
 // references, so the caller's sums stay in registers.
+// A particle touches the body when the penalty of one of its samples acts on it.
 inline void add_reaction(RateWorkspace::Accumulator& acc, std::uint32_t body, Vec3 force,
-                         Vec3 moment, const std::vector<Vec3>& torque_points) {
+                         Vec3 moment, bool touching, const std::vector<Vec3>& torque_points) {
     if (body == UINT32_MAX) return;
     acc.force[body] += force;
     acc.torque[body] += moment - cross(torque_points[body], force);
+    if (touching) {
+        acc.contacts[body] += 1;
+        acc.contact_force[body] += norm(force);
+    }
 }
 
 template <SmoothingKernel K, bool Periodic, bool Diffusion, bool Xsph, bool Solids>
@@ -182,6 +187,8 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         SymTensor3 no_moment;
         acc.force.assign(w.body_count, Vec3{});
         acc.torque.assign(w.body_count, Vec3{});
+        acc.contacts.assign(w.body_count, 0.0);
+        acc.contact_force.assign(w.body_count, 0.0);
         Vec3* const a = acc.acceleration.data();
         double* const drho = acc.density_rate.data();
 
@@ -258,6 +265,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
             // about the origin, sum x_k x F_k (moved to the body's torque point when added).
             std::uint32_t body = UINT32_MAX;
             Vec3 body_force{}, body_moment{};
+            bool touching = false;
             for (const std::uint32_t k : wall_pairs.of(i)) {
                 const Vec3 r =
                     Periodic ? s.box.separation(si.x, w.position[k]) : si.x - w.position[k];
@@ -266,6 +274,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 const Vec3 nk = w.normal[k];
                 const double d = dot(r, nk);
                 Vec3 a_wall{};
+                bool touches = false;  // the penalty of this sample acts
                 const double t2 = std::max(r2 - d * d, 0.0);
                 // Only the first layer is in the penalty's range: test that before any root.
                 if (d < s.penalty.range && d > -0.5 * s.penalty.range && t2 < tangential_reach2) {
@@ -295,6 +304,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                     }
                     const PenaltyValue pv = penalty_value(distance, penalty);
                     a_wall = (pv.acceleration * weight) * away;
+                    touches = pv.acceleration != 0 && weight > 0;
                     // The tangential part of the potential's gradient (wall_penalty.hpp).
                     if (t > 1e-12 * dx) {
                         const Vec3 t_hat = (r - d * nk) / t;
@@ -315,15 +325,17 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 // line between the threads.
                 const std::uint32_t b = w.body[k];
                 if (b != body) {
-                    add_reaction(acc, body, body_force, body_moment, w.torque_points);
+                    add_reaction(acc, body, body_force, body_moment, touching, w.torque_points);
                     body = b;
                     body_force = body_moment = Vec3{};
+                    touching = false;
                 }
+                touching = touching || touches;
                 const Vec3 reaction = -si.m * a_wall;
                 body_force += reaction;
                 body_moment += cross(w.position[k], reaction);
             }
-            add_reaction(acc, body, body_force, body_moment, w.torque_points);
+            add_reaction(acc, body, body_force, body_moment, touching, w.torque_points);
             a[i] += a_i;
             drho[i] += drho_i;
             if constexpr (Solids) {
@@ -366,10 +378,14 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     });
     out.wall_force.assign(w.body_count, Vec3{});
     out.wall_torque.assign(w.body_count, Vec3{});
+    out.wall_contacts.assign(w.body_count, 0.0);
+    out.wall_contact_force.assign(w.body_count, 0.0);
     for (int t = 0; t < threads; ++t)
         for (std::size_t b = 0; b < w.body_count; ++b) {
             out.wall_force[b] += sums[t].force[b];
             out.wall_torque[b] += sums[t].torque[b];
+            out.wall_contacts[b] += sums[t].contacts[b];
+            out.wall_contact_force[b] += sums[t].contact_force[b];
         }
 }
 

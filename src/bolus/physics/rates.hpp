@@ -85,6 +85,9 @@ struct Rates {
     std::span<Mat3> stress_rate;  // dS/dt (eq. 10) of solid particles; filled when there are solids
     // Reaction on each wall body (the negative of what its samples did to the particles).
     std::vector<Vec3> wall_force, wall_torque;
+    // Contact with each wall body: how many particles are within the penalty's range of it,
+    // and the sum of the magnitudes of their reactions on it (contact area ~ count dx^2).
+    std::vector<double> wall_contacts, wall_contact_force;
 };
 
 // Buffers evaluate_rates reuses from step to step.
@@ -112,6 +115,7 @@ struct RateWorkspace {
         std::vector<Vec3> acceleration, drift;
         std::vector<double> density_rate;
         std::vector<Vec3> force, torque;  // per wall body
+        std::vector<double> contacts, contact_force;  // per wall body
     };
     std::vector<PairState> state;
     std::vector<SolidState> solid;

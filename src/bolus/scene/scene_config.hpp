@@ -4,11 +4,13 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "bolus/core/vec3.hpp"
+#include "bolus/geometry/triangle_mesh.hpp"
 #include "bolus/kernels/kernel.hpp"
 #include "bolus/physics/solid/artificial_stress.hpp"
 #include "bolus/physics/solid/artificial_viscosity.hpp"
@@ -55,7 +57,7 @@ struct SkinConfig {
 
 // A closed region: a primitive, or a closed triangle mesh.
 struct ShapeConfig {
-    enum class Kind { box, sphere, cylinder, ellipsoid, torus, mesh };
+    enum class Kind { box, sphere, cylinder, ellipsoid, torus, mesh, food };
     Kind kind = Kind::box;
     Vec3 min{0, 0, 0}, max{0, 0, 0};  // box
     Vec3 center{0, 0, 0};             // sphere, cylinder (centre of the axis), ellipsoid, torus
@@ -69,6 +71,15 @@ struct ShapeConfig {
     std::string mesh_file;  // resolved path
     double mesh_scale = 1;  // metres per mesh unit (1 for "m", 0.001 for "mm")
     Vec3 mesh_translate{0, 0, 0};
+    // food: one of the model foods (anatomy/foods.hpp), placed in the mouth at `food_site`
+    // ("none": centred at food_offset), turned by food_rotate_deg (about x, then y, then z)
+    std::string food, food_site = "none";
+    Vec3 food_offset{0, 0, 0};
+    Vec3 food_rotate_deg{0, 0, 0};
+    double food_volume = 0;     // m^3; 0: the paper's
+    double food_clearance = -1;  // m above the tooth; < 0: one spacing
+    // A mesh made at run time (a placed food): used instead of mesh_file when set.
+    std::shared_ptr<const TriangleMesh> generated_mesh;
 };
 
 struct FluidConfig {
@@ -118,17 +129,56 @@ struct ProbeRegionConfig {
 // spacing, moving rigidly.
 struct WallConfig {
     std::string name = "wall";
-    enum class Source { mesh, box };
+    enum class Source { mesh, box, generated };
     Source source = Source::box;
     std::string mesh_file;
     double mesh_scale = 1;  // metres per mesh unit
     Vec3 mesh_translate{0, 0, 0};
+    std::shared_ptr<const TriangleMesh> generated_mesh;  // Source::generated (the mouth's parts)
     Vec3 box_min{0, 0, 0}, box_max{0, 0, 0};
     std::vector<std::string> box_open_faces;  // any of "-x","+x","-y","+y","-z","+z"
     bool flip_normals = false;                // the fluid side is where the normals point
     MotionConfig motion;
     SkinConfig skin;             // a deforming wall: skinned to joints (before `motion`)
     Vec3 torque_point{0, 0, 0};  // torque of the reaction is taken about this point
+    // The body's point (at rest) whose velocity gives the work the body does, W = int F . v dt
+    // (a tooth node central to the contact); none: no work is reported.
+    std::optional<Vec3> work_point;
+};
+
+// [mouth]: the procedural mouth (anatomy/mouth.hpp), or parts of it replaced by the user's
+// meshes, and its motions (motion/mouth_motions.hpp). Expanded into walls when the simulation
+// is built (anatomy/mouth_scene.hpp).
+struct MouthPartMesh {
+    std::string part;  // a part name (anatomy/mouth.hpp)
+    std::string mesh_file;
+    double mesh_scale = 1;  // metres per mesh unit
+    Vec3 rotate_deg{0, 0, 0};  // about x, then y, then z, through the origin, after scaling
+    Vec3 translate{0, 0, 0};   // m, last
+};
+
+struct MouthConfig {
+    bool enabled = false;
+    std::vector<std::string> parts;       // the parts that become walls
+    std::vector<std::string> parameters;  // "name=value" overrides of MouthParameters
+    double gape_deg = 8;                  // the jaw's opening at t = 0 (bite, still)
+    enum class Jaw { still, bite, chew, keyframes };
+    Jaw jaw = Jaw::still;
+    double bite_duration = 0.8;  // s
+    double chew_vertical = 4e-3, chew_anteroposterior = 1.5e-3, chew_mediolateral = 0.5e-3;
+    double chew_period = 1;  // s
+    std::string jaw_file;    // keyframes: CSV with time, opening_deg, x_mm, y_mm, z_mm
+    std::optional<Vec3> hinge_point, hinge_axis;  // override the procedural jaw joint
+    enum class Tongue { still, stir };
+    Tongue tongue = Tongue::still;
+    double tongue_start = 0, tongue_duration = 1.6;  // s
+    std::vector<MouthPartMesh> replacements;
+};
+
+// [[variant]]: one run of `bolus sweep`, the scene with these `--set` overrides.
+struct VariantConfig {
+    std::string name;
+    std::vector<std::string> overrides;  // "key=value", as `bolus run --set` takes them
 };
 
 struct SceneConfig {
@@ -178,6 +228,8 @@ struct SceneConfig {
     std::vector<SolidConfig> solids;
     std::vector<ProbeRegionConfig> probe_regions;
     std::vector<WallConfig> walls;
+    MouthConfig mouth;
+    std::vector<VariantConfig> variants;
 };
 
 }  // namespace bolus

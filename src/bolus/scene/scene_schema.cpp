@@ -13,6 +13,8 @@
 #include <fmt/format.h>
 
 #include "bolus/core/error.hpp"
+#include "bolus/anatomy/foods.hpp"
+#include "bolus/anatomy/mouth.hpp"
 #include "bolus/motion/profile.hpp"
 
 namespace bolus {
@@ -40,6 +42,7 @@ constexpr std::pair<const char*, ShapeConfig::Kind> shape_kinds[] = {
     {"box", ShapeConfig::Kind::box},           {"sphere", ShapeConfig::Kind::sphere},
     {"cylinder", ShapeConfig::Kind::cylinder}, {"ellipsoid", ShapeConfig::Kind::ellipsoid},
     {"torus", ShapeConfig::Kind::torus},       {"mesh", ShapeConfig::Kind::mesh},
+    {"food", ShapeConfig::Kind::food},
 };
 constexpr std::pair<const char*, double> mesh_units[] = {{"m", 1.0}, {"mm", 1e-3}};
 constexpr const char* box_faces[] = {"-x", "+x", "-y", "+y", "-z", "+z"};
@@ -226,6 +229,43 @@ Table region_table() {
                 v.params = mesh_keys("closed").params;
                 break;
             }
+            case ShapeConfig::Kind::food: {
+                v.doc =
+                    "One of the paper's model foods (a closed mesh sized to its volume), placed "
+                    "in the mouth by the teeth it sits on.";
+                std::vector<std::string> foods;
+                for (FoodShape f : food_shapes) foods.push_back(food_name(f));
+                v.params.push_back(s::choice("food", foods).describe("Which food."));
+                v.params.push_back(
+                    s::choice("site", {"none", "right-central-incisors", "right-first-molars"})
+                        .with_default(d.food_site)
+                        .describe("Where it sits: between the upper and lower right central "
+                                  "incisors, or on the lower right first molar under the upper "
+                                  "one, with the jaw as it is at t = 0 (needs [mouth]); "
+                                  "\"none\" centres it at `offset`."));
+                v.params.push_back(s::vec3("offset")
+                                       .with_default(d.food_offset)
+                                       .with_unit("m")
+                                       .describe("Added to the placed position (+y forward)."));
+                v.params.push_back(
+                    s::vec3("rotate")
+                        .with_default(d.food_rotate_deg)
+                        .with_unit("deg")
+                        .describe("Turns the food about x, then y, then z before placing it (its "
+                                  "own frame: long axis x, thickness z)."));
+                v.params.push_back(s::number("volume")
+                                       .with_default(d.food_volume)
+                                       .with_unit("m^3")
+                                       .at_least(0)
+                                       .describe("The food's volume; 0 is the paper's."));
+                v.params.push_back(
+                    s::number("clearance")
+                        .with_default(d.food_clearance)
+                        .with_unit("m")
+                        .describe("The gap left above the lower tooth; negative is one "
+                                  "particle spacing."));
+                break;
+            }
         }
         t.variants.push_back(std::move(v));
     }
@@ -337,6 +377,13 @@ Table wall_table() {
                            .with_unit("m")
                            .describe("The point the reaction torque on the wall is taken about."));
     t.params.push_back(
+        s::vec3("work_point")
+            .optional()
+            .with_unit("m")
+            .describe("A point of the wall (its rest position, before any motion) whose velocity gives "
+                      "the work the wall does on the particles, W = integral of F . v dt; "
+                      "left out, no work column."));
+    t.params.push_back(
         s::table("motion", motion_table())
             .optional()
             .describe("The wall's prescribed rigid motion; left out, the wall is fixed."));
@@ -344,6 +391,126 @@ Table wall_table() {
                            .optional()
                            .describe("Deforms the wall by skinning to joints (a tongue); with a "
                                      "`motion` too, the skinned wall is then carried by it."));
+    return t;
+}
+
+constexpr std::pair<const char*, MouthConfig::Jaw> jaw_kinds[] = {
+    {"still", MouthConfig::Jaw::still},
+    {"bite", MouthConfig::Jaw::bite},
+    {"chew", MouthConfig::Jaw::chew},
+    {"keyframes", MouthConfig::Jaw::keyframes}};
+constexpr std::pair<const char*, MouthConfig::Tongue> tongue_kinds[] = {
+    {"still", MouthConfig::Tongue::still}, {"stir", MouthConfig::Tongue::stir}};
+
+Table mouth_table() {
+    const MouthConfig d;
+    std::vector<std::string> parts;
+    for (Part p : kAllParts) parts.push_back(part_name(p));
+    Table t;
+    t.doc =
+        "The procedural adult-male mouth (docs/anatomy.md): each part named in `parts` becomes a "
+        "wall; the upper parts are fixed, the lower teeth, lower gum, floor and tongue move "
+        "with the jaw about the hinge axis (the jaw joint), their torque taken about it.";
+    t.params.push_back(s::string_list("parts", parts)
+                           .with_default(parts)
+                           .describe("The parts that become walls."));
+    t.params.push_back(
+        s::string_list("parameters")
+            .with_default(std::vector<std::string>{})
+            .describe("Overrides of the mouth's dimensions as \"name=value\" in metres and "
+                      "degrees (`bolus anatomy` lists them), e.g. \"upper_molar_width=0.05\"."));
+    t.params.push_back(s::number("gape")
+                           .with_default(d.gape_deg)
+                           .with_unit("deg")
+                           .at_least(0)
+                           .at_most(40)
+                           .describe("The jaw's opening at t = 0 for `jaw = \"still\"` or "
+                                     "`\"bite\"` (the bite closes it)."));
+    t.params.push_back(
+        s::choice("jaw", names_of(jaw_kinds))
+            .with_default(std::string("still"))
+            .describe("The jaw's motion: held open by `gape`, the paper's bite (closing by "
+                      "`gape` over `bite_duration`), its chewing cycle, or keyframes from "
+                      "`jaw_file`."));
+    t.params.push_back(s::number("bite_duration")
+                           .with_default(d.bite_duration)
+                           .with_unit("s")
+                           .above(0)
+                           .describe("How long the bite takes to close."));
+    t.params.push_back(s::number("chew_vertical")
+                           .with_default(d.chew_vertical)
+                           .with_unit("m")
+                           .at_least(0)
+                           .describe("The chewing cycle's vertical amplitude (the teeth open "
+                                     "twice this at the start)."));
+    t.params.push_back(s::number("chew_anteroposterior")
+                           .with_default(d.chew_anteroposterior)
+                           .with_unit("m")
+                           .describe("Its antero-posterior amplitude, at 180 degrees to the "
+                                     "vertical (opening goes forward)."));
+    t.params.push_back(s::number("chew_mediolateral")
+                           .with_default(d.chew_mediolateral)
+                           .with_unit("m")
+                           .describe("Its medio-lateral amplitude, at 180 degrees to the vertical "
+                                     "(positive opens towards the subject's right, +x)."));
+    t.params.push_back(s::number("chew_period")
+                           .with_default(d.chew_period)
+                           .with_unit("s")
+                           .above(0)
+                           .describe("The chewing cycle's period."));
+    t.params.push_back(
+        s::string("jaw_file")
+            .with_default(std::string())
+            .describe("For `jaw = \"keyframes\"`: a CSV (relative to the scene file) with "
+                      "columns time (s), opening_deg (about the hinge axis, positive opens), "
+                      "x_mm, y_mm, z_mm (the jaw's translation)."));
+    t.params.push_back(s::vec3("hinge_point")
+                           .optional()
+                           .with_unit("m")
+                           .describe("A point on the jaw's hinge axis (default: midway between "
+                                     "the procedural condyles)."));
+    t.params.push_back(s::vec3("hinge_axis")
+                           .optional()
+                           .with_unit("1")
+                           .describe("The hinge axis' direction (default: condyle to condyle, "
+                                     "+x)."));
+    t.params.push_back(
+        s::choice("tongue", names_of(tongue_kinds))
+            .with_default(std::string("still"))
+            .describe("The tongue at rest, or the paper's stirring motion (skinned to four "
+                      "joints)."));
+    t.params.push_back(s::number("tongue_start")
+                           .with_default(d.tongue_start)
+                           .with_unit("s")
+                           .at_least(0)
+                           .describe("When the tongue starts to stir."));
+    t.params.push_back(s::number("tongue_duration")
+                           .with_default(d.tongue_duration)
+                           .with_unit("s")
+                           .above(0)
+                           .describe("How long the stirring takes."));
+    Table part;
+    part.doc = "A part of the mouth replaced by your own mesh (open surfaces are allowed).";
+    part.params.push_back(s::choice("name", parts).describe("The part it replaces."));
+    part.params.push_back(s::string("file").describe(
+        "The mesh file (STL, OBJ or PLY), relative to the scene file's folder."));
+    part.params.push_back(s::choice("units", names_of(mesh_units))
+                              .with_default(std::string("m"))
+                              .describe("The length unit of the mesh's coordinates."));
+    part.params.push_back(s::number("scale").with_default(1.0).with_unit("1").above(0).describe(
+        "A further factor on the coordinates, after the units."));
+    part.params.push_back(s::vec3("rotate")
+                              .with_default(Vec3{0, 0, 0})
+                              .with_unit("deg")
+                              .describe("Turns the mesh about x, then y, then z (through the "
+                                        "origin), after scaling."));
+    part.params.push_back(s::vec3("translate")
+                              .with_default(Vec3{0, 0, 0})
+                              .with_unit("m")
+                              .describe("Added last, in the mouth's frame (+x right, +y "
+                                        "forward, +z up; origin at the upper incisal point)."));
+    t.params.push_back(s::table_list("part", std::move(part))
+                           .describe("Parts replaced by your own meshes."));
     return t;
 }
 
@@ -652,8 +819,22 @@ Table build_scene_schema() {
     add(root, s::table("output", std::move(output)).defaulted().describe("Checkpoints."));
     add(root, s::table_list("fluid", fluid_table()).describe("A fluid body."));
     add(root, s::table_list("wall", wall_table()).describe("A rigid wall body."));
+    add(root, s::table("mouth", mouth_table())
+                  .optional()
+                  .describe("The mouth: teeth, gums, palate, cheeks, floor and tongue as walls, "
+                            "and the jaw's and tongue's motion."));
     add(root, s::table_list("material", material_table()).describe("A solid material."));
     add(root, s::table_list("solid", solid_table()).describe("A solid body (food)."));
+    Table variant;
+    variant.doc = "One run of `bolus sweep`: this scene with some values changed.";
+    variant.params.push_back(s::string("name").describe(
+        "The variant's name (its output folder under the sweep's)."));
+    variant.params.push_back(
+        s::string_list("set").describe("Overrides as `bolus run --set` takes them, e.g. "
+                                       "\"material[0].yield_stress=110e3\"."));
+    add(root, s::table_list("variant", std::move(variant))
+                  .describe("The variations `bolus sweep` runs (the paper's K, G, Y, k and "
+                            "position studies)."));
     add(root, s::table_list("probe_region", probe_region_table())
                   .describe("A region with its own solid statistics in probes.csv."));
     return root;
@@ -722,6 +903,17 @@ class Converter {
         for (const auto& w : root.table_list("wall")) {
             c.walls.push_back(wall(w));
             name_used(w, c.walls.back().name);
+        }
+        if (auto m = root.table("mouth")) c.mouth = mouth(*m);
+        std::map<std::string, std::string> variant_at;
+        for (const auto& v : root.table_list("variant")) {
+            VariantConfig vc{v.string("name"), v.string_list("set")};
+            auto [it, fresh] = variant_at.emplace(vc.name, s::location(v.where("name")));
+            if (!fresh)
+                errors_.error(v.where("name"), v.path("name"),
+                              fmt::format("duplicate variant name \"{}\", already used at {}",
+                                          vc.name, it->second));
+            c.variants.push_back(std::move(vc));
         }
 
         const s::Reader sn = *root.table("solid_numerics");
@@ -845,6 +1037,14 @@ class Converter {
                 sh.mesh_file = resolve(r.string("file"));
                 sh.mesh_scale = value_of(mesh_units, r.string("units"));
                 sh.mesh_translate = r.vec3("translate");
+                break;
+            case ShapeConfig::Kind::food:
+                sh.food = r.string("food");
+                sh.food_site = r.string("site");
+                sh.food_offset = r.vec3("offset");
+                sh.food_rotate_deg = r.vec3("rotate");
+                sh.food_volume = r.number("volume");
+                sh.food_clearance = r.number("clearance");
                 break;
         }
         return sh;
@@ -985,9 +1185,49 @@ class Converter {
         }
         w.flip_normals = r.boolean("flip_normals");
         w.torque_point = r.vec3("torque_point");
+        if (r.has("work_point")) w.work_point = r.vec3("work_point");
         if (auto m = r.table("motion")) w.motion = motion(*m);
         if (auto sk = r.table("skin")) w.skin = skin(*sk);
         return w;
+    }
+
+    MouthConfig mouth(const s::Reader& r) {
+        MouthConfig m;
+        m.enabled = true;
+        m.parts = r.string_list("parts");
+        m.parameters = r.string_list("parameters");
+        m.gape_deg = r.number("gape");
+        m.jaw = value_of(jaw_kinds, r.string("jaw"));
+        m.bite_duration = r.number("bite_duration");
+        m.chew_vertical = r.number("chew_vertical");
+        m.chew_anteroposterior = r.number("chew_anteroposterior");
+        m.chew_mediolateral = r.number("chew_mediolateral");
+        m.chew_period = r.number("chew_period");
+        if (m.jaw == MouthConfig::Jaw::keyframes) {
+            if (r.string("jaw_file").empty())
+                errors_.error(r.where("jaw"), r.path("jaw_file"),
+                              "jaw = \"keyframes\" needs a jaw_file");
+            else
+                m.jaw_file = resolve(r.string("jaw_file"));
+        }
+        if (r.has("hinge_point")) m.hinge_point = r.vec3("hinge_point");
+        if (r.has("hinge_axis")) {
+            m.hinge_axis = r.vec3("hinge_axis");
+            nonzero(r, "hinge_axis", *m.hinge_axis);
+        }
+        m.tongue = value_of(tongue_kinds, r.string("tongue"));
+        m.tongue_start = r.number("tongue_start");
+        m.tongue_duration = r.number("tongue_duration");
+        for (const auto& p : r.table_list("part")) {
+            MouthPartMesh pm;
+            pm.part = p.string("name");
+            pm.mesh_file = resolve(p.string("file"));
+            pm.mesh_scale = value_of(mesh_units, p.string("units")) * p.number("scale");
+            pm.rotate_deg = p.vec3("rotate");
+            pm.translate = p.vec3("translate");
+            m.replacements.push_back(pm);
+        }
+        return m;
     }
 
     SkinConfig skin(const s::Reader& r) {

@@ -47,8 +47,16 @@ std::vector<StatGroup> stat_groups(const Simulation& sim) {
 std::vector<std::string> probe_columns(const Simulation& sim) {
     std::vector<std::string> c = {"time",           "dt",        "step",
                                   "kinetic_energy", "max_speed", "total_mass"};
-    for (const auto& w : sim.walls().bodies())
-        for (const char* q : {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz"}) c.push_back(w.name + "_" + q);
+    for (std::size_t b = 0; b < sim.walls().bodies().size(); ++b) {
+        const std::string& name = sim.walls().bodies()[b].name;
+        for (const char* q : {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz", "contact_area",
+                              "contact_pressure"})
+            c.push_back(name + "_" + q);
+        if (sim.scene().walls[b].work_point) c.push_back(name + "_work");
+    }
+    for (const auto& body : sim.bodies())
+        if (!body.solid())
+            for (const char* q : {"speed_mean", "speed_max"}) c.push_back(body.name + "_" + q);
     if (sim.has_solids()) {
         for (const char* q : {"elastic_energy", "momentum_x", "momentum_y", "momentum_z",
                               "fragments", "largest_fragment_fraction", "dust_volume"})
@@ -69,9 +77,29 @@ std::vector<double> probe_row(Simulation& sim) {
     std::vector<double> row = {
         sim.time(),           sim.time_step(), static_cast<double>(sim.step_count()),
         sim.kinetic_energy(), sim.max_speed(), sim.total_mass()};
+    const double dx = sim.scene().spacing;
     for (std::size_t b = 0; b < sim.walls().bodies().size(); ++b) {
         const Vec3 f = sim.wall_force()[b], t = sim.wall_torque()[b];
-        row.insert(row.end(), {f.x, f.y, f.z, t.x, t.y, t.z});
+        // Each touching particle stands for a patch dx^2 of the contact.
+        const double area = sim.wall_contacts()[b] * dx * dx;
+        const double pressure = area > 0 ? sim.wall_contact_force()[b] / area : 0.0;
+        row.insert(row.end(), {f.x, f.y, f.z, t.x, t.y, t.z, area, pressure});
+        if (sim.scene().walls[b].work_point) row.push_back(sim.wall_work()[b]);
+    }
+    {
+        const auto& bodies = sim.bodies();
+        std::vector<double> sum(bodies.size(), 0), top(bodies.size(), 0), count(bodies.size(), 0);
+        const auto v = sim.particles()[sim.fields().velocity];
+        const auto body = sim.particles()[sim.fields().body];
+        for (std::size_t i = 0; i < v.size(); ++i) {
+            const double speed = norm(v[i]);
+            sum[body[i]] += speed;
+            top[body[i]] = std::max(top[body[i]], speed);
+            count[body[i]] += 1;
+        }
+        for (std::size_t b = 0; b < bodies.size(); ++b)
+            if (!bodies[b].solid())
+                row.insert(row.end(), {count[b] > 0 ? sum[b] / count[b] : 0.0, top[b]});
     }
     if (sim.has_solids()) {
         const Simulation::FragmentReport fr = sim.update_derived_fields();

@@ -17,6 +17,7 @@
 #include "bolus/geometry/mesh_edges.hpp"
 #include "bolus/geometry/mesh_io.hpp"
 #include "bolus/geometry/mesh_report.hpp"
+#include "bolus/anatomy/mouth_scene.hpp"
 #include "bolus/geometry/shapes.hpp"
 #include "bolus/integrate/predictor_corrector.hpp"
 #include "bolus/physics/solid/plasticity.hpp"
@@ -38,12 +39,20 @@ Shape to_shape(const ShapeConfig& c) {
         case ShapeConfig::Kind::torus:
             return Torus{c.center, c.axis, c.radius, c.minor_radius};
         case ShapeConfig::Kind::mesh:
+        case ShapeConfig::Kind::food:
             break;
     }
     throw std::logic_error("to_shape: a mesh is not a primitive");
 }
 
+bool is_mesh_region(const ShapeConfig& region) {
+    return region.kind == ShapeConfig::Kind::mesh || region.kind == ShapeConfig::Kind::food;
+}
+
 TriangleMesh region_mesh(const ShapeConfig& region) {
+    if (region.generated_mesh) return *region.generated_mesh;
+    if (region.kind == ShapeConfig::Kind::food)
+        throw std::logic_error("region_mesh: a food region not expanded (expand_mouth)");
     TriangleMesh mesh = load_mesh(region.mesh_file, region.mesh_scale);
     transform(mesh, 1.0, region.mesh_translate);
     return mesh;
@@ -52,7 +61,7 @@ TriangleMesh region_mesh(const ShapeConfig& region) {
 // Which of `points` lie inside the region (a primitive or a closed mesh).
 std::vector<char> inside_region(const ShapeConfig& region, std::span<const Vec3> points) {
     std::vector<char> in(points.size(), 0);
-    if (region.kind == ShapeConfig::Kind::mesh) {
+    if (is_mesh_region(region)) {
         const TriangleMesh mesh = region_mesh(region);
         parallel_for(points.size(), [&](std::size_t k) { in[k] = inside(mesh, points[k]); });
     } else {
@@ -63,7 +72,7 @@ std::vector<char> inside_region(const ShapeConfig& region, std::span<const Vec3>
 }
 
 std::vector<Vec3> fill_region(const ShapeConfig& region, double dx) {
-    if (region.kind == ShapeConfig::Kind::mesh) return fill_lattice(region_mesh(region), dx);
+    if (is_mesh_region(region)) return fill_lattice(region_mesh(region), dx);
     return fill_lattice(to_shape(region), dx);
 }
 
@@ -89,7 +98,7 @@ void compute_pressure(const ParticleStore& store, const ParticleFields& f,
     });
 }
 
-Simulation::Simulation(SceneConfig scene) : scene_(std::move(scene)) {
+Simulation::Simulation(SceneConfig scene) : scene_(expand_mouth(std::move(scene))) {
     const SceneConfig& s = scene_;
     h_ = s.h_over_dx * s.spacing;
     support_ = 2 * h_;  // both kernels have support 2h
@@ -367,6 +376,8 @@ void Simulation::build_walls() {
         if (w.source == WallConfig::Source::box) {
             // Outward normals, like any closed solid; a tank sets flip_normals.
             body.rest_mesh = make_box_mesh(w.box_min, w.box_max, w.box_open_faces, false);
+        } else if (w.source == WallConfig::Source::generated) {
+            body.rest_mesh = *w.generated_mesh;
         } else {
             body.rest_mesh = load_mesh(w.mesh_file, w.mesh_scale);
             transform(body.rest_mesh, 1.0, w.mesh_translate);
@@ -386,6 +397,7 @@ void Simulation::build_walls() {
         walls_.add(std::move(body), wall_sample_spacing());
     }
     wall_view_.body_count = walls_.bodies().size();
+    wall_work_.assign(walls_.bodies().size(), 0.0);
     for (const auto& b : walls_.bodies()) {
         wall_view_.torque_points.push_back(b.torque_point);
         wall_view_.vertices.push_back(b.vertices);
@@ -572,6 +584,7 @@ void Simulation::step() {
     walls_.move_vertices(time_ + 0.5 * dt);
     walls_.update_samples(active_samples_);
     evaluate(half_position_, half_velocity_, half_density_, half_stress_);
+    add_wall_work(time_ + 0.5 * dt, dt);
     correct_full_step(
         state, dt, scene_.xsph > 0 ? std::span<const Vec3>(xsph_drift_) : std::span<const Vec3>());
     if (has_solids()) {
@@ -602,6 +615,17 @@ void Simulation::step() {
                          dt_, scene_.min_time_step, norm(a[worst])),
              "particles crushed into a wall (penalty.strength too high, or a wall moving "
              "faster than max_speed), or an unstable pressure field (sound speed too low)");
+    }
+}
+
+void Simulation::add_wall_work(double t, double dt) {
+    const auto& bodies = walls_.bodies();
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+        const WallConfig& config = scene_.walls[b];
+        if (!config.work_point || !bodies[b].motion || bodies[b].skin) continue;
+        const RigidMotion& m = *bodies[b].motion;
+        const Vec3 v = m.velocity_of(m.pose(t).apply(*config.work_point), t);
+        wall_work_[b] -= dot(rates_.wall_force[b], v) * dt;
     }
 }
 
@@ -828,7 +852,8 @@ std::size_t Simulation::bytes_per_particle() const {
 }
 
 nlohmann::json Simulation::checkpoint_state() const {
-    return {{"time", time_}, {"dt", dt_}, {"step", step_}, {"rebuilds", rebuilds_}};
+    return {{"time", time_},         {"dt", dt_},          {"step", step_},
+            {"rebuilds", rebuilds_}, {"wall_work", wall_work_}};
 }
 
 void Simulation::restore(const nlohmann::json& state) {
@@ -836,6 +861,8 @@ void Simulation::restore(const nlohmann::json& state) {
     dt_ = state.at("dt").get<double>();
     step_ = state.at("step").get<long long>();
     rebuilds_ = state.at("rebuilds").get<std::size_t>();
+    if (state.contains("wall_work"))
+        wall_work_ = state.at("wall_work").get<std::vector<double>>();
     walls_.move_vertices(time_);
     rebuild_requested_ = true;
 }

@@ -88,6 +88,14 @@ class Simulation {
     // Reaction force and torque (about each body's torque point) of the last evaluation.
     const std::vector<Vec3>& wall_force() const { return rates_.wall_force; }
     const std::vector<Vec3>& wall_torque() const { return rates_.wall_torque; }
+    // Per wall body: particles within the penalty's range of it and the sum of the magnitudes
+    // of their reactions (contact area ~ contacts dx^2, mean pressure = force / area).
+    const std::vector<double>& wall_contacts() const { return rates_.wall_contacts; }
+    const std::vector<double>& wall_contact_force() const { return rates_.wall_contact_force; }
+    // Per wall body: the work it has done on the particles since t = 0, the integral of
+    // -F_reaction . v(work point) dt (midpoint rule, at the evaluation of each step), for rigidly
+    // moving bodies with a work point (WallConfig::work_point); 0 for the others.
+    const std::vector<double>& wall_work() const { return wall_work_; }
 
     double kinetic_energy() const;
     // Linear elastic energy of the solids, sum V (P^2 / 2K + S:S / 4G).
@@ -123,6 +131,7 @@ class Simulation {
     // enough for the penalty's tangential weight of smoothing length dx to sum to 1.
     double wall_sample_spacing() const { return scene_.spacing; }
     void build_walls();
+    void add_wall_work(double t, double dt);
     bool lists_need_rebuild() const;
     void rebuild_lists();
     // Rates at the given state (the walls must already be where that state's time puts them).
@@ -140,6 +149,7 @@ class Simulation {
     std::vector<SolidMaterial> materials_;
     FlawTable flaws_;
     std::vector<Clamp> clamps_;
+    std::vector<double> wall_work_;
     Walls walls_;
 
     double h_ = 0, sound_speed_ = 0, support_ = 0, skin_ = 0;

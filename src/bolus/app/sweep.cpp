@@ -1,0 +1,537 @@
+#include "bolus/app/sweep.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string_view>
+#include <thread>
+
+#include "bolus/core/error.hpp"
+#include "bolus/core/file_io.hpp"
+#include "bolus/scene/scene_schema.hpp"
+#include "bolus/sim/runner.hpp"
+
+extern char** environ;
+
+namespace bolus {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr int log_tail_lines = 10;  // lines of a failed run's log quoted in its error
+
+struct VariantRun {
+    std::string name;
+    std::vector<std::string> overrides;  // the variant's own, after the sweep's global ones
+    fs::path dir;
+    bool launched = false;
+    bool ok = false;
+    int exit_code = -1;  // the process's exit status; 128 + signal when killed; -1 not run
+    double wall_seconds = 0;
+    std::string error;
+};
+
+// ---- CSV ----------------------------------------------------------------------------------
+
+std::string csv_field(std::string_view s) {
+    if (s.find_first_of(",\"\n\r") == std::string_view::npos) return std::string(s);
+    std::string q = "\"";
+    for (char c : s) {
+        if (c == '"') q += '"';
+        q += c;
+    }
+    return q + '"';
+}
+
+std::string csv_line(const std::vector<std::string>& fields) {
+    std::string line;
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+        if (i > 0) line += ',';
+        line += csv_field(fields[i]);
+    }
+    return line + '\n';
+}
+
+// One CSV line split into fields, undoing the quoting of csv_field.
+std::vector<std::string> split_csv_line(std::string_view line) {
+    std::vector<std::string> fields(1);
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+        const char c = line[i];
+        if (quoted) {
+            if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+                fields.back() += '"';
+                ++i;
+            } else if (c == '"') {
+                quoted = false;
+            } else {
+                fields.back() += c;
+            }
+        } else if (c == '"') {
+            quoted = true;
+        } else if (c == ',') {
+            fields.emplace_back();
+        } else if (c != '\r') {
+            fields.back() += c;
+        }
+    }
+    return fields;
+}
+
+struct CsvTable {
+    std::vector<std::string> header;
+    std::vector<std::vector<std::string>> rows;
+};
+
+std::string read_text(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+// A probes.csv as its runner left it; nullopt when there is none. A killed run can leave a
+// partial last line (see output/probe_table.hpp): it is dropped, as are rows of the wrong width.
+std::optional<CsvTable> read_probe_table(const fs::path& path) {
+    if (!fs::exists(path)) return std::nullopt;
+    const std::string text = read_text(path);
+    CsvTable table;
+    std::size_t start = 0;
+    while (start < text.size()) {
+        const std::size_t end = text.find('\n', start);
+        if (end == std::string::npos) break;  // partial last line
+        auto fields = split_csv_line(std::string_view(text).substr(start, end - start));
+        start = end + 1;
+        if (table.header.empty())
+            table.header = std::move(fields);
+        else if (fields.size() == table.header.size())
+            table.rows.push_back(std::move(fields));
+    }
+    if (table.header.empty()) return std::nullopt;
+    return table;
+}
+
+std::optional<double> parse_number(const std::string& s) {
+    if (s.empty()) return std::nullopt;
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(s.c_str(), &end);
+    if (end != s.c_str() + s.size() || errno == ERANGE) return std::nullopt;
+    return v;
+}
+
+std::string number_text(double v) {
+    return fmt::format("{}", v);
+}
+
+// ---- the variants -------------------------------------------------------------------------
+
+std::string joined(const std::vector<std::string>& items, std::string_view separator) {
+    std::string s;
+    for (const auto& item : items) s += (s.empty() ? "" : std::string(separator)) + item;
+    return s;
+}
+
+// The 1-based line of the scene text that declares `override` in the [[variant]] table named
+// `name` (the first line after its name that quotes it), else the line of its name, else 0.
+// Best effort: it reads the text, not the TOML, so an override spelt with escapes is not found.
+int override_line(const std::string& text, const std::string& name, const std::string& override) {
+    std::istringstream in(text);
+    std::string line;
+    int number = 0, name_line = 0;
+    bool in_variant = false;
+    const std::string quoted_name = '"' + name + '"';
+    const std::string quoted_override = '"' + override + '"';
+    while (std::getline(in, line)) {
+        ++number;
+        const auto first = line.find_first_not_of(" \t");
+        const std::string_view body =
+            first == std::string::npos ? std::string_view{} : std::string_view(line).substr(first);
+        const bool header = body.size() > 1 && body[0] == '[' &&
+                            (body[1] == '[' || std::isalpha(static_cast<unsigned char>(body[1])));
+        if (header) {
+            if (name_line > 0) break;  // past the variant's table
+            in_variant = body.starts_with("[[variant]]");
+            continue;
+        }
+        if (in_variant && name_line == 0 && body.starts_with("name") &&
+            line.find(quoted_name) != std::string::npos)
+            name_line = number;
+        else if (name_line > 0 && !override.empty() &&
+                 line.find(quoted_override) != std::string::npos)
+            return number;
+    }
+    return name_line;
+}
+
+// An error when the scene with the global and the variant's overrides does not load.
+std::optional<std::string> check_variant(const SceneSource& source,
+                                         const std::vector<std::string>& global,
+                                         const VariantRun& variant) {
+    std::vector<std::string> all = global;
+    all.insert(all.end(), variant.overrides.begin(), variant.overrides.end());
+    try {
+        load_scene_text(source.text, source.name, source.base_dir, all);
+    } catch (const InputError& e) {
+        // Name the variant's line for whichever of its overrides the message quotes.
+        int line = 0;
+        const std::string message = e.what();
+        for (const auto& o : variant.overrides)
+            if (message.find(o) != std::string::npos) {
+                line = override_line(source.text, variant.name, o);
+                break;
+            }
+        if (line == 0) line = override_line(source.text, variant.name, "");
+        const std::string where = line > 0 ? fmt::format("{}:{}", source.name, line) : source.name;
+        return fmt::format("{}: variant \"{}\": {}", where, variant.name, message);
+    }
+    return std::nullopt;
+}
+
+void check_variant_name(const std::string& scene, const std::string& name) {
+    if (name.empty() || name == "." || name == ".." ||
+        name.find_first_of("/\\") != std::string::npos)
+        throw InputError(
+            fmt::format("{}: variant name \"{}\" is not usable as a folder name (no '/', "
+                        "not empty, '.' or '..')",
+                        scene, name));
+}
+
+std::string last_lines(const fs::path& path, int count) {
+    const std::string text = read_text(path);
+    std::deque<std::string> lines;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.empty()) continue;
+        lines.push_back(line);
+        if (static_cast<int>(lines.size()) > count) lines.pop_front();
+    }
+    std::string s;
+    for (const auto& l : lines) s += "\n  | " + l;
+    return s;
+}
+
+// ---- the child processes ------------------------------------------------------------------
+
+std::vector<std::string> run_arguments(const SweepOptions& options, const VariantRun& variant,
+                                       int threads) {
+    std::vector<std::string> args = {
+        options.executable.string(), "run",     options.scene, "--out",
+        variant.dir.string(),        "--quiet", "--threads",   std::to_string(threads)};
+    if (options.end_time) {
+        args.push_back("--end-time");
+        args.push_back(number_text(*options.end_time));
+    }
+    // `--set=value`, one each, so that no value is mistaken for an option or the scene.
+    for (const auto& o : options.overrides) args.push_back("--set=" + o);
+    for (const auto& o : variant.overrides) args.push_back("--set=" + o);
+    return args;
+}
+
+// Starts `args` with stdout and stderr into `log`; returns its pid. Throws std::runtime_error.
+pid_t spawn_logged(const std::vector<std::string>& args, const fs::path& log) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0)
+        throw std::runtime_error(fmt::format("cannot start {}: {}", args[0], std::strerror(rc)));
+    return pid;
+}
+
+void report(const SweepOptions& options, std::string_view line) {
+    if (!options.quiet) fmt::print(stderr, "sweep: {}\n", line);
+}
+
+void finish(const SweepOptions& options, VariantRun& v, int status) {
+    if (WIFEXITED(status)) {
+        v.exit_code = WEXITSTATUS(status);
+        v.ok = v.exit_code == 0;
+        if (!v.ok)
+            v.error = fmt::format("bolus run exited with code {}; the end of {}:{}", v.exit_code,
+                                  (v.dir / "log.txt").string(),
+                                  last_lines(v.dir / "log.txt", log_tail_lines));
+    } else {
+        const int signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+        v.exit_code = 128 + signal;
+        v.error = fmt::format("bolus run was killed by signal {} ({}); the end of {}:{}", signal,
+                              strsignal(signal), (v.dir / "log.txt").string(),
+                              last_lines(v.dir / "log.txt", log_tail_lines));
+    }
+    report(options,
+           fmt::format("{:<6} {} ({:.1f} s{})", v.ok ? "ok" : "failed", v.name, v.wall_seconds,
+                       v.ok ? "" : fmt::format(", exit code {}", v.exit_code)));
+}
+
+// Runs the launchable variants, at most options.jobs at once, until all have ended.
+void run_variants(const SweepOptions& options, std::vector<VariantRun>& variants, int threads) {
+    struct Running {
+        std::size_t index;
+        pid_t pid;
+        Clock::time_point start;
+    };
+    std::vector<Running> running;
+    std::size_t next = 0;
+    while (true) {
+        while (static_cast<int>(running.size()) < options.jobs && next < variants.size()) {
+            VariantRun& v = variants[next];
+            const std::size_t index = next++;
+            if (!v.error.empty()) continue;  // its overrides failed the check
+            fs::remove_all(v.dir);           // no stale probes.csv from an earlier sweep
+            fs::create_directories(v.dir);
+            try {
+                const pid_t pid =
+                    spawn_logged(run_arguments(options, v, threads), v.dir / "log.txt");
+                v.launched = true;
+                running.push_back({index, pid, Clock::now()});
+                report(options, fmt::format("start  {} ({} thread{})", v.name, threads,
+                                            threads == 1 ? "" : "s"));
+            } catch (const std::runtime_error& e) {
+                v.error = e.what();
+                report(options, fmt::format("failed {}: {}", v.name, v.error));
+            }
+        }
+        if (running.empty()) break;
+        bool reaped = false;
+        for (auto it = running.begin(); it != running.end();) {
+            int status = 0;
+            const pid_t r = waitpid(it->pid, &status, WNOHANG);
+            if (r == 0 || (r < 0 && errno == EINTR)) {
+                ++it;
+                continue;
+            }
+            VariantRun& v = variants[it->index];
+            v.wall_seconds = std::chrono::duration<double>(Clock::now() - it->start).count();
+            if (r < 0) {
+                v.error = fmt::format("lost the process {}: {}", it->pid, std::strerror(errno));
+                report(options, fmt::format("failed {}: {}", v.name, v.error));
+            } else {
+                finish(options, v, status);
+            }
+            it = running.erase(it);
+            reaped = true;
+        }
+        if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+}
+
+// ---- the gathered outputs -----------------------------------------------------------------
+
+struct Gathered {
+    std::vector<std::string> columns;  // the union, in order of first appearance
+    std::vector<std::optional<CsvTable>> tables;
+};
+
+Gathered gather(const std::vector<VariantRun>& variants) {
+    Gathered g;
+    std::set<std::string> seen;
+    for (const auto& v : variants) {
+        g.tables.push_back(v.launched ? read_probe_table(v.dir / "probes.csv") : std::nullopt);
+        if (g.tables.back())
+            for (const auto& c : g.tables.back()->header)
+                if (seen.insert(c).second) g.columns.push_back(c);
+    }
+    return g;
+}
+
+// The column's position in each table's header (npos where the table lacks it).
+std::size_t column_index(const CsvTable& table, const std::string& column) {
+    const auto it = std::find(table.header.begin(), table.header.end(), column);
+    return it == table.header.end() ? std::string::npos
+                                    : static_cast<std::size_t>(it - table.header.begin());
+}
+
+void write_sweep_csv(const fs::path& path, const std::vector<VariantRun>& variants,
+                     const Gathered& g) {
+    write_file_atomically(path, [&](std::ostream& out) {
+        std::vector<std::string> header = {"variant"};
+        header.insert(header.end(), g.columns.begin(), g.columns.end());
+        out << csv_line(header);
+        for (std::size_t i = 0; i < variants.size(); ++i) {
+            if (!g.tables[i]) continue;
+            const CsvTable& t = *g.tables[i];
+            std::vector<std::size_t> at;
+            for (const auto& c : g.columns) at.push_back(column_index(t, c));
+            for (const auto& row : t.rows) {
+                std::vector<std::string> fields = {variants[i].name};
+                for (std::size_t k : at) fields.push_back(k == std::string::npos ? "" : row[k]);
+                out << csv_line(fields);
+            }
+        }
+    });
+}
+
+void write_summary_csv(const fs::path& path, const std::vector<VariantRun>& variants,
+                       const Gathered& g) {
+    // Numeric columns: every cell any variant has for them parses as a number.
+    std::vector<std::string> numeric;
+    for (const auto& c : g.columns) {
+        if (c == "time") continue;
+        bool all_numbers = true;
+        for (const auto& t : g.tables) {
+            if (!t) continue;
+            const std::size_t k = column_index(*t, c);
+            if (k == std::string::npos) continue;
+            for (const auto& row : t->rows) all_numbers = all_numbers && parse_number(row[k]);
+        }
+        if (all_numbers) numeric.push_back(c);
+    }
+    write_file_atomically(path, [&](std::ostream& out) {
+        std::vector<std::string> header = {"variant", "status", "exit_code", "wall_seconds",
+                                           "overrides"};
+        for (const auto& c : numeric)
+            for (const char* suffix : {"_max", "_min", "_final"}) header.push_back(c + suffix);
+        out << csv_line(header);
+        for (std::size_t i = 0; i < variants.size(); ++i) {
+            const VariantRun& v = variants[i];
+            std::vector<std::string> fields = {
+                v.name, v.ok ? "ok" : "failed", std::to_string(v.exit_code),
+                fmt::format("{:.3f}", v.wall_seconds), joined(v.overrides, "; ")};
+            for (const auto& c : numeric) {
+                const std::size_t k =
+                    g.tables[i] ? column_index(*g.tables[i], c) : std::string::npos;
+                if (k == std::string::npos || g.tables[i]->rows.empty()) {
+                    fields.insert(fields.end(), 3, "");
+                    continue;
+                }
+                double hi = -HUGE_VAL, lo = HUGE_VAL, last = 0;
+                for (const auto& row : g.tables[i]->rows) {
+                    last = *parse_number(row[k]);
+                    hi = std::max(hi, last);
+                    lo = std::min(lo, last);
+                }
+                fields.push_back(number_text(hi));
+                fields.push_back(number_text(lo));
+                fields.push_back(number_text(last));
+            }
+            out << csv_line(fields);
+        }
+    });
+}
+
+void write_sweep_json(const fs::path& path, const SweepOptions& options, const SceneSource& source,
+                      const std::string& scene_name, int threads,
+                      const std::vector<VariantRun>& variants) {
+    nlohmann::ordered_json j;
+    j["scene"] = {{"name", scene_name}, {"source", source.name}};
+    j["options"] = {{"scene", options.scene},
+                    {"out_dir", options.out_dir.string()},
+                    {"jobs", options.jobs},
+                    {"threads_per_run", threads},
+                    {"end_time", options.end_time ? nlohmann::ordered_json(*options.end_time)
+                                                  : nlohmann::ordered_json(nullptr)},
+                    {"overrides", options.overrides},
+                    {"only", options.only},
+                    {"executable", options.executable.string()}};
+    auto list = nlohmann::ordered_json::array();
+    for (const auto& v : variants)
+        list.push_back({{"name", v.name},
+                        {"status", v.ok ? "ok" : "failed"},
+                        {"exit_code", v.exit_code},
+                        {"wall_seconds", v.wall_seconds},
+                        {"folder", v.launched ? nlohmann::ordered_json(v.dir.string())
+                                              : nlohmann::ordered_json(nullptr)},
+                        {"overrides", v.overrides},
+                        {"error", v.error}});
+    j["variants"] = std::move(list);
+    write_file_atomically(path, j.dump(2) + '\n');
+}
+
+}  // namespace
+
+int run_sweep(const SweepOptions& given) {
+    SweepOptions options = given;
+    if (options.jobs < 1)
+        throw InputError(
+            fmt::format("bolus sweep: --jobs must be at least 1 (got {})", options.jobs));
+    const SceneSource source = read_scene_source(options.scene, options.overrides);
+    const SceneConfig scene =
+        load_scene_text(source.text, source.name, source.base_dir, source.overrides);
+    if (scene.variants.empty())
+        throw InputError(fmt::format(
+            "{}: the scene has no variants to sweep: add [[variant]] tables, e.g.\n"
+            "  [[variant]]\n  name = \"thicker\"\n  set = [\"fluid[0].viscosity=0.01\"]",
+            source.name));
+
+    std::vector<std::string> names;
+    for (const auto& v : scene.variants) names.push_back(v.name);
+    if (options.list_only) {
+        for (const auto& v : scene.variants)
+            fmt::print("{:<20} {}\n", v.name,
+                       v.overrides.empty() ? "(the scene as it is)" : joined(v.overrides, "  "));
+        return 0;
+    }
+    for (const auto& wanted : options.only)
+        if (std::find(names.begin(), names.end(), wanted) == names.end())
+            throw InputError(fmt::format("{}: no variant \"{}\" (the variants: {})", source.name,
+                                         wanted, joined(names, ", ")));
+
+    if (options.out_dir.empty()) options.out_dir = fs::path("out") / (scene.name + "-sweep");
+    if (options.executable.empty()) options.executable = fs::read_symlink("/proc/self/exe");
+    if (!fs::exists(options.executable))
+        throw InputError(
+            fmt::format("bolus sweep: no bolus executable at {}", options.executable.string()));
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads = std::max(1, cores / options.jobs);
+
+    std::vector<VariantRun> variants;
+    for (const auto& v : scene.variants) {
+        if (!options.only.empty() &&
+            std::find(options.only.begin(), options.only.end(), v.name) == options.only.end())
+            continue;
+        check_variant_name(source.name, v.name);
+        VariantRun run;
+        run.name = v.name;
+        run.overrides = v.overrides;
+        run.dir = options.out_dir / v.name;
+        if (auto error = check_variant(source, options.overrides, run)) {
+            run.error = *error;
+            report(options, fmt::format("failed {} (not run): {}", run.name, run.error));
+        }
+        variants.push_back(std::move(run));
+    }
+
+    fs::create_directories(options.out_dir);
+    run_variants(options, variants, threads);
+
+    const Gathered gathered = gather(variants);
+    write_sweep_csv(options.out_dir / "sweep.csv", variants, gathered);
+    write_summary_csv(options.out_dir / "sweep_summary.csv", variants, gathered);
+    write_sweep_json(options.out_dir / "sweep.json", options, source, scene.name, threads,
+                     variants);
+
+    const auto failed =
+        std::count_if(variants.begin(), variants.end(), [](const VariantRun& v) { return !v.ok; });
+    report(options, fmt::format("{} of {} variants ok -> {}", variants.size() - failed,
+                                variants.size(), options.out_dir.string()));
+    return failed == 0 ? 0 : sweep_exit_some_failed;
+}
+
+}  // namespace bolus

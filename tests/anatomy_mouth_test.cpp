@@ -1,0 +1,245 @@
+// The procedural mouth: closed outward parts, FDI teeth, arch widths, occlusion (incisors edge
+// to edge, molars cusp to cusp without interpenetration), a rest pose where nothing touches but
+// the teeth and their gums, food placement, parameter validation. Coarse cells keep it quick.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "bolus/anatomy/food_placement.hpp"
+#include "bolus/anatomy/mesh_distance.hpp"
+#include "bolus/anatomy/mouth.hpp"
+#include "bolus/core/error.hpp"
+#include "bolus/geometry/implicit_shapes.hpp"
+#include "bolus/geometry/implicit_surface.hpp"
+#include "bolus/geometry/mesh_edges.hpp"
+
+using namespace bolus;
+
+namespace {
+
+constexpr double mm = 1e-3;
+
+MouthParameters coarse_parameters() {
+    MouthParameters p;
+    p.mesh_cell = 0.7 * mm;
+    p.soft_mesh_cell = 1.2 * mm;
+    return p;
+}
+
+const Mouth& coarse_mouth() {
+    static const Mouth mouth = build_mouth(coarse_parameters());
+    return mouth;
+}
+
+void expect_closed_outward(const TriangleMesh& mesh) {
+    ASSERT_FALSE(mesh.triangles.empty()) << mesh.name;
+    for (const MeshEdge& e : mesh_edges(mesh)) {
+        ASSERT_FALSE(is_open(e)) << mesh.name;
+        ASSERT_FALSE(is_non_manifold(e)) << mesh.name;
+        ASSERT_FALSE(is_inconsistently_oriented(e)) << mesh.name;
+    }
+    EXPECT_GT(enclosed_volume(mesh), 0) << mesh.name;
+}
+
+struct Body {
+    std::string name;
+    TriangleMesh mesh;
+    bool upper_jaw_gum = false, lower_jaw_gum = false;
+    int tooth_jaw = 0;  // 1 upper tooth, -1 lower tooth, 0 not a tooth
+};
+
+// Every closed body with the lower ones opened by `opening_deg`.
+std::vector<Body> bodies(const Mouth& m, double opening_deg) {
+    const Pose jaw = jaw_pose(m, opening_deg);
+    std::vector<Body> out;
+    for (const Tooth& t : m.teeth)
+        out.push_back(
+            {t.name, t.upper ? t.mesh : posed(t.mesh, jaw), false, false, t.upper ? 1 : -1});
+    out.push_back({"upper_gum", m.upper_gum, true, false, 0});
+    out.push_back({"lower_gum", posed(m.lower_gum, jaw), false, true, 0});
+    out.push_back({"palate", m.palate});
+    out.push_back({"cheek_right", m.cheek_right});
+    out.push_back({"cheek_left", m.cheek_left});
+    out.push_back({"floor", posed(m.floor, jaw)});
+    out.push_back({"tongue", posed(m.tongue, jaw)});
+    return out;
+}
+
+bool allowed_overlap(const Body& a, const Body& b) {
+    return (a.tooth_jaw == 1 && b.upper_jaw_gum) || (b.tooth_jaw == 1 && a.upper_jaw_gum) ||
+           (a.tooth_jaw == -1 && b.lower_jaw_gum) || (b.tooth_jaw == -1 && a.lower_jaw_gum);
+}
+
+TriangleMesh test_food() {
+    // 8 mm across the arch, 12 mm along it, 7 mm tall.
+    const Vec3 r{4 * mm, 6 * mm, 3.5 * mm};
+    return mesh_implicit([&](const Vec3& p) { return sdf::ellipsoid(p, Vec3{}, r); },
+                         Box{-1.1 * r, 1.1 * r}, 0.5 * mm, "food");
+}
+
+}  // namespace
+
+TEST(AnatomyMouth, EveryPartIsClosedManifoldAndOutward) {
+    const Mouth& m = coarse_mouth();
+    for (const Tooth& t : m.teeth) expect_closed_outward(t.mesh);
+    for (const TriangleMesh* mesh : {&m.upper_gum, &m.lower_gum, &m.palate, &m.cheek_right,
+                                     &m.cheek_left, &m.floor, &m.tongue})
+        expect_closed_outward(*mesh);
+    for (Part p : kAllParts) EXPECT_EQ(parse_part(part_name(p)), p);
+}
+
+TEST(AnatomyMouth, TeethCarryTheirFdiNames) {
+    const Mouth& m = coarse_mouth();
+    std::set<std::string> names;
+    int upper = 0;
+    for (const Tooth& t : m.teeth) {
+        names.insert(t.name);
+        upper += t.upper;
+        EXPECT_EQ(t.upper, t.name[0] == '1' || t.name[0] == '2') << t.name;
+        EXPECT_NEAR(norm(t.mesiodistal_axis), 1, 1e-12);
+    }
+    EXPECT_EQ(m.teeth.size(), 28u);
+    EXPECT_EQ(upper, 14);
+    for (int q = 1; q <= 4; ++q)
+        for (int i = 1; i <= 7; ++i) EXPECT_TRUE(names.count(std::to_string(10 * q + i)));
+    EXPECT_THROW(m.tooth("18"), InputError);
+
+    MouthParameters p = coarse_parameters();
+    p.mesh_cell = p.soft_mesh_cell = 1.5 * mm;
+    p.teeth_per_arch = 16;
+    const Mouth full = build_mouth(p);
+    EXPECT_EQ(full.teeth.size(), 32u);
+    EXPECT_NO_THROW(full.tooth("48"));
+}
+
+TEST(AnatomyMouth, ArchWidthsMatchTheParameters) {
+    const Mouth& m = coarse_mouth();
+    const MouthParameters& p = m.params;
+    const auto dx = [&](const char* a, const char* b, bool tip) {
+        const Tooth &ta = m.tooth(a), &tb = m.tooth(b);
+        return tip ? std::abs(ta.incisal_or_cusp_tip.x - tb.incisal_or_cusp_tip.x)
+                   : std::abs(ta.occlusal_centre.x - tb.occlusal_centre.x);
+    };
+    EXPECT_NEAR(dx("13", "23", true), p.upper_canine_width, 1 * mm);
+    EXPECT_NEAR(dx("16", "26", false), p.upper_molar_width, 1 * mm);
+    EXPECT_NEAR(dx("33", "43", true), p.lower_canine_width, 1 * mm);
+    EXPECT_NEAR(dx("36", "46", false), p.lower_molar_width, 1 * mm);
+    // The canine crowns really reach their cusp tips, the mesh agrees with the landmark.
+    const Box canine = bounding_box(m.tooth("13").mesh);
+    EXPECT_NEAR(canine.min.z, 0, 0.15 * mm);  // the tip between grid nodes at 0.7 mm
+}
+
+TEST(AnatomyMouth, AtRestOnlyTeethAndTheirGumsOverlap) {
+    const Mouth& m = coarse_mouth();
+    const auto all = bodies(m, m.params.gape_deg);
+    for (std::size_t i = 0; i < all.size(); ++i)
+        for (std::size_t j = i + 1; j < all.size(); ++j) {
+            if (allowed_overlap(all[i], all[j])) continue;
+            EXPECT_FALSE(meshes_intersect(all[i].mesh, all[j].mesh))
+                << all[i].name << " and " << all[j].name;
+        }
+}
+
+TEST(AnatomyMouth, ClosedIncisorsMeetEdgeToEdge) {
+    const Mouth& m = coarse_mouth();
+    for (const auto& [up, low] : {std::pair{"11", "41"}, std::pair{"21", "31"}}) {
+        const TriangleMesh& a = m.tooth(up).mesh;
+        const TriangleMesh& b = m.tooth(low).mesh;
+        EXPECT_LE(min_distance(a, b), 0.3 * mm) << up << "-" << low;
+        EXPECT_FALSE(meshes_intersect(a, b)) << up << "-" << low;
+    }
+}
+
+TEST(AnatomyMouth, ClosedMolarsTouchWithoutInterpenetrating) {
+    const Mouth& m = coarse_mouth();
+    const auto all = bodies(m, 0);
+    for (const Body& a : all)
+        for (const Body& b : all) {
+            if (a.tooth_jaw != 1 || b.tooth_jaw != -1) continue;
+            EXPECT_FALSE(meshes_intersect(a.mesh, b.mesh)) << a.name << "-" << b.name;
+        }
+    for (const auto& [up, low] : {std::pair{"16", "46"}, std::pair{"26", "36"}})
+        EXPECT_LE(min_distance(m.tooth(up).mesh, m.tooth(low).mesh), 0.3 * mm);
+}
+
+TEST(AnatomyMouth, TongueKeepsClearOfTheTeethAtRest) {
+    const Mouth& m = coarse_mouth();
+    const Pose jaw = jaw_pose(m, m.params.gape_deg);
+    const TriangleMesh tongue = posed(m.tongue, jaw);
+    for (const Tooth& t : m.teeth)
+        EXPECT_GT(min_distance(tongue, t.upper ? t.mesh : posed(t.mesh, jaw)), 0.4 * mm) << t.name;
+    EXPECT_GT(min_distance(tongue, posed(m.floor, jaw)), 0.4 * mm);
+    EXPECT_GT(min_distance(tongue, posed(m.lower_gum, jaw)), 0.4 * mm);
+}
+
+TEST(AnatomyMouth, JawHingesAtTheCondyles) {
+    const Mouth& m = coarse_mouth();
+    EXPECT_NEAR(m.hinge_axis().x, 1, 1e-12);
+    const Vec3 lower_incisal{0, 0, -m.params.occlusal_gap};
+    EXPECT_NEAR(norm(m.condyle_right - lower_incisal), 100 * mm, 1e-9);
+    EXPECT_NEAR(norm(m.condyle_left - lower_incisal), 100 * mm, 1e-9);
+    EXPECT_NEAR(norm(m.condyle_right - m.condyle_left), 100 * mm, 1e-9);
+    EXPECT_GT(m.condyle_right.z, 20 * mm);
+    EXPECT_LT(m.condyle_right.z, 30 * mm);
+    const Vec3 opened = jaw_pose(m, 8).apply(lower_incisal);
+    EXPECT_LT(opened.z, -10 * mm);  // about 12 mm down and a little back
+    EXPECT_LT(opened.y, 0);
+    EXPECT_TRUE(moves_with_jaw(Part::tongue));
+    EXPECT_FALSE(moves_with_jaw(Part::palate));
+}
+
+TEST(AnatomyMouth, PlacedFoodRestsOnTheLowerToothAndTouchesNothing) {
+    const Mouth& m = coarse_mouth();
+    const TriangleMesh food = test_food();
+    const double clearance = 0.5 * mm, gape = m.params.gape_deg;
+    const Pose jaw = jaw_pose(m, gape);
+    for (FoodSite site : {FoodSite::right_central_incisors, FoodSite::right_first_molars}) {
+        EXPECT_EQ(parse_food_site(food_site_name(site)), site);
+        const Vec3 t = place_food(food, m, site, gape, Vec3{}, clearance);
+        TriangleMesh placed = food;
+        transform(placed, 1, t);
+        const TriangleMesh lower = posed(m.tooth(lower_site_tooth(site)).mesh, jaw);
+        const double d = min_distance(placed, lower);
+        EXPECT_LE(d, clearance + 0.1 * mm) << food_site_name(site);
+        EXPECT_GE(d, clearance - 0.05 * mm) << food_site_name(site);
+        for (const Body& b : bodies(m, gape))
+            EXPECT_FALSE(meshes_intersect(placed, b.mesh)) << food_site_name(site) << " " << b.name;
+        // The offset is added as it is.
+        const Vec3 shifted = place_food(food, m, site, gape, Vec3{0, 10 * mm, 0}, clearance);
+        EXPECT_NEAR(norm(shifted - t - Vec3{0, 10 * mm, 0}), 0, 1e-12);
+    }
+}
+
+TEST(AnatomyMouth, BadInputIsAnInputErrorNamingIt) {
+    const auto message = [](const MouthParameters& p) {
+        try {
+            build_mouth(p);
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    MouthParameters p = coarse_parameters();
+    p.upper_canine_width = 0.1;
+    EXPECT_NE(message(p).find("upper_canine_width"), std::string::npos);
+    p = coarse_parameters();
+    p.teeth_per_arch = 15;
+    EXPECT_NE(message(p).find("teeth_per_arch"), std::string::npos);
+    p = coarse_parameters();
+    p.mesh_cell = -1;
+    EXPECT_NE(message(p).find("mesh_cell"), std::string::npos);
+    p = coarse_parameters();
+    EXPECT_THROW(set_mouth_parameter(p, "no_such_thing=1"), InputError);
+    EXPECT_THROW(set_mouth_parameter(p, "gape_deg=abc"), InputError);
+    set_mouth_parameter(p, "upper_m1_mesiodistal=0.0105");
+    EXPECT_DOUBLE_EQ(p.upper_crowns[5].mesiodistal, 0.0105);
+    EXPECT_THROW(parse_part("lips"), InputError);
+    EXPECT_THROW(parse_food_site("left_molars"), InputError);
+    try {
+        parse_part("lips");
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("upper_teeth"), std::string::npos);
+    }
+}

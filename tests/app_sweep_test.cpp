@@ -1,0 +1,241 @@
+// `bolus sweep` end to end: a tiny tank with three variants (two valid, one with an unknown
+// key) runs the valid two as `bolus run` processes, reports the bad one failed without running
+// it, and gathers the probe tables; bad input to the sweep itself is an InputError.
+#include <gtest/gtest.h>
+
+#include "test_files.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bolus/app/sweep.hpp"
+#include "bolus/core/error.hpp"
+
+using namespace bolus;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A 0.1 x 0.2 x 0.2 m column at dx = 0.02 m (500 particles) in a small open tank.
+constexpr const char* tank_scene = R"([scene]
+name = "sweep-tank"
+
+[simulation]
+end_time = 0.01
+output_interval = 0.002
+spacing = 0.02
+max_speed = 2.0
+domain_min = [-0.1, -0.1, -0.1]
+domain_max = [0.5, 0.3, 0.5]
+
+[[fluid]]
+name = "water"
+region = { shape = "box", min = [0, 0, 0], max = [0.1, 0.2, 0.2] }
+
+[[wall]]
+name = "tank"
+box = { min = [0, 0, 0], max = [0.4, 0.2, 0.3], open = ["+z"] }
+flip_normals = true
+)";
+
+constexpr const char* tank_variants = R"(
+[[variant]]
+name = "thin"
+set = ["fluid[0].viscosity=1e-3"]
+
+[[variant]]
+name = "thick"
+set = ["fluid[0].viscosity=0.05", "wall[0].work_point=[0, 0, 0]"]
+
+[[variant]]
+name = "bad"
+set = ["fluid[0].viscosityy=1"]
+)";
+
+fs::path write_scene(const fs::path& dir, const std::string& text) {
+    const fs::path file = dir / "scene.toml";
+    std::ofstream(file) << text;
+    return file;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    return lines;
+}
+
+std::vector<std::string> fields_of(const std::string& line) {
+    std::vector<std::string> fields;
+    std::istringstream in(line);
+    for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
+    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    return fields;
+}
+
+fs::path bolus_binary() {
+    return fs::read_symlink("/proc/self/exe").parent_path() / "bolus";
+}
+
+}  // namespace
+
+TEST(Sweep, RunsValidVariantsReportsBadOneAndGathersProbes) {
+    if (!fs::exists(bolus_binary())) GTEST_SKIP() << "no bolus binary beside the tests";
+    const fs::path dir = test_files::fresh_dir("sweep_run");
+    SweepOptions options;
+    options.scene = write_scene(dir, std::string(tank_scene) + tank_variants).string();
+    options.out_dir = dir / "out";
+    options.executable = bolus_binary();
+    options.end_time = 0.006;
+    options.quiet = true;
+    EXPECT_EQ(run_sweep(options), sweep_exit_some_failed);
+
+    for (const char* ran : {"thin", "thick"}) {
+        EXPECT_TRUE(fs::exists(options.out_dir / ran / "probes.csv")) << ran;
+        EXPECT_TRUE(fs::exists(options.out_dir / ran / "log.txt")) << ran;
+    }
+    EXPECT_FALSE(fs::exists(options.out_dir / "bad" / "probes.csv"));
+
+    // sweep.csv: the variant column first, both valid variants' rows, the union of columns
+    // (only "thick" has a work point, so "thin" rows leave tank_work empty).
+    const auto rows = lines_of(test_files::read_file(options.out_dir / "sweep.csv"));
+    ASSERT_GT(rows.size(), 2u);
+    const auto header = fields_of(rows[0]);
+    ASSERT_GE(header.size(), 3u);
+    EXPECT_EQ(header[0], "variant");
+    EXPECT_EQ(header[1], "time");
+    const auto work = std::find(header.begin(), header.end(), "tank_work");
+    ASSERT_NE(work, header.end());
+    const auto work_at = static_cast<std::size_t>(work - header.begin());
+    int thin_rows = 0, thick_rows = 0;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+        const auto f = fields_of(rows[i]);
+        ASSERT_EQ(f.size(), header.size()) << rows[i];
+        if (f[0] == "thin") {
+            ++thin_rows;
+            EXPECT_EQ(f[work_at], "");
+        } else if (f[0] == "thick") {
+            ++thick_rows;
+            EXPECT_NE(f[work_at], "");
+        } else {
+            ADD_FAILURE() << "unexpected row " << rows[i];
+        }
+    }
+    EXPECT_GE(thin_rows, 2);
+    EXPECT_GE(thick_rows, 2);
+
+    // sweep_summary.csv: one row a variant, in the scene's order, with its status.
+    const auto summary = lines_of(test_files::read_file(options.out_dir / "sweep_summary.csv"));
+    ASSERT_EQ(summary.size(), 4u);
+    const auto columns = fields_of(summary[0]);
+    EXPECT_EQ(columns[1], "status");
+    EXPECT_NE(std::find(columns.begin(), columns.end(), "kinetic_energy_max"), columns.end());
+    EXPECT_NE(std::find(columns.begin(), columns.end(), "max_speed_final"), columns.end());
+    EXPECT_EQ(std::find(columns.begin(), columns.end(), "time_max"), columns.end());
+    EXPECT_EQ(summary[1].rfind("thin,ok,0,", 0), 0u) << summary[1];
+    EXPECT_EQ(summary[2].rfind("thick,ok,0,", 0), 0u) << summary[2];
+    EXPECT_EQ(summary[3].rfind("bad,failed,", 0), 0u) << summary[3];
+
+    // sweep.json: the bad variant's error names the file, its line and the key.
+    const std::string json = test_files::read_file(options.out_dir / "sweep.json");
+    EXPECT_NE(json.find("viscosityy"), std::string::npos);
+    const auto scene_lines = lines_of(std::string(tank_scene) + tank_variants);
+    const auto bad_set = std::find_if(scene_lines.begin(), scene_lines.end(), [](const auto& l) {
+        return l.find("viscosityy") != std::string::npos;
+    });
+    const auto bad_set_line = bad_set - scene_lines.begin() + 1;
+    EXPECT_NE(json.find(fmt::format("scene.toml:{}: variant \\\"bad\\\"", bad_set_line)),
+              std::string::npos)
+        << json;
+}
+
+TEST(Sweep, FailedProcessesAreReportedWithExitCodeAndLog) {
+    // A stand-in for bolus: one variant's run breaks down (exit 2), the other's is killed.
+    const fs::path dir = test_files::fresh_dir("sweep_fail");
+    const fs::path fake = dir / "fake-bolus";
+    std::ofstream(fake) << "#!/bin/sh\n"
+                           "case \"$*\" in *killed*) kill -KILL $$ ;; esac\n"
+                           "echo \"numerical failure: particle 7 left the domain\" >&2\n"
+                           "exit 2\n";
+    fs::permissions(fake, fs::perms::owner_all);
+    SweepOptions options;
+    options.scene = write_scene(dir, std::string(tank_scene) + R"(
+[[variant]]
+name = "broken"
+set = []
+
+[[variant]]
+name = "killed"
+set = ["fluid[0].viscosity=0.01"]
+)")
+                        .string();
+    options.out_dir = dir / "out";
+    options.executable = fake;
+    options.quiet = true;
+    EXPECT_EQ(run_sweep(options), sweep_exit_some_failed);
+    const auto summary = lines_of(test_files::read_file(options.out_dir / "sweep_summary.csv"));
+    ASSERT_EQ(summary.size(), 3u);
+    EXPECT_EQ(summary[1].rfind("broken,failed,2,", 0), 0u) << summary[1];
+    EXPECT_EQ(summary[2].rfind("killed,failed,137,", 0), 0u) << summary[2];
+    const std::string json = test_files::read_file(options.out_dir / "sweep.json");
+    EXPECT_NE(json.find("exited with code 2"), std::string::npos) << json;
+    EXPECT_NE(json.find("particle 7 left the domain"), std::string::npos) << json;
+    EXPECT_NE(json.find("killed by signal 9"), std::string::npos) << json;
+    // No probes anywhere: sweep.csv is the header alone.
+    EXPECT_EQ(lines_of(test_files::read_file(options.out_dir / "sweep.csv")).size(), 1u);
+}
+
+TEST(Sweep, OnlyWithAnUnknownVariantIsAnInputError) {
+    const fs::path dir = test_files::fresh_dir("sweep_only");
+    SweepOptions options;
+    options.scene = write_scene(dir, std::string(tank_scene) + tank_variants).string();
+    options.out_dir = dir / "out";
+    options.only = {"thin", "nope"};
+    try {
+        run_sweep(options);
+        FAIL() << "expected an InputError";
+    } catch (const InputError& e) {
+        const std::string message = e.what();
+        EXPECT_NE(message.find("nope"), std::string::npos) << message;
+        EXPECT_NE(message.find("thin, thick, bad"), std::string::npos) << message;
+    }
+    EXPECT_FALSE(fs::exists(options.out_dir));
+}
+
+TEST(Sweep, SceneWithoutVariantsIsAnInputError) {
+    const fs::path dir = test_files::fresh_dir("sweep_none");
+    SweepOptions options;
+    options.scene = write_scene(dir, tank_scene).string();
+    options.out_dir = dir / "out";
+    try {
+        run_sweep(options);
+        FAIL() << "expected an InputError";
+    } catch (const InputError& e) {
+        const std::string message = e.what();
+        EXPECT_NE(message.find("scene.toml"), std::string::npos) << message;
+        EXPECT_NE(message.find("[[variant]]"), std::string::npos) << message;
+    }
+}
+
+TEST(Sweep, ListPrintsTheVariantsAndRunsNothing) {
+    const fs::path dir = test_files::fresh_dir("sweep_list");
+    SweepOptions options;
+    options.scene = write_scene(dir, std::string(tank_scene) + tank_variants).string();
+    options.out_dir = dir / "out";
+    options.list_only = true;
+    testing::internal::CaptureStdout();
+    const int rc = run_sweep(options);
+    std::fflush(stdout);
+    const std::string printed = testing::internal::GetCapturedStdout();
+    EXPECT_EQ(rc, 0);
+    EXPECT_NE(printed.find("thick"), std::string::npos) << printed;
+    EXPECT_NE(printed.find("fluid[0].viscosity=0.05"), std::string::npos) << printed;
+    EXPECT_FALSE(fs::exists(options.out_dir));
+}
