@@ -44,8 +44,7 @@ TEST(MouthMotions, ChewingStartsOpenAndMeetsAtHalfPeriods) {
     EXPECT_NEAR(start.z, -8e-3, 1e-15);
     EXPECT_NEAR(start.y, 3e-3, 1e-15);  // 180 degrees to the vertical: forward when open
     EXPECT_NEAR(start.x, 1e-3, 1e-15);
-    for (double t : {0.5, 1.5, 2.5})
-        EXPECT_LT(norm(chew.pose(t).apply(molar) - molar), 1e-12) << t;
+    for (double t : {0.5, 1.5, 2.5}) EXPECT_LT(norm(chew.pose(t).apply(molar) - molar), 1e-12) << t;
     for (double t : {0.1, 0.6, 2.2}) {
         const Vec3 x = chew.pose(t).apply(molar);
         EXPECT_LT(norm(chew.velocity_of(x, t) - finite_difference(chew, molar, t)), 1e-8);

@@ -107,6 +107,8 @@ TEST(Simulation, ReportsParticleLeavingTheDomain) {
 TEST(Simulation, WallSamplesFollowTheirBody) {
     Simulation sim(small_tank_with_paddle());
     for (int k = 0; k < 20; ++k) sim.step();
+    // Steps move only the vertices near particles; sync_walls moves the rest (for output).
+    sim.sync_walls();
     const auto& walls = sim.walls();
     const auto& s = walls.samples();
     const auto& paddle = walls.bodies()[1];

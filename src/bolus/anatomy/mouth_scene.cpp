@@ -97,7 +97,8 @@ SceneConfig expand_mouth(SceneConfig scene) {
                     "{}: {}.site: \"{}\" needs a mouth; add a [mouth] table or use site = "
                     "\"none\" (placed at `offset`)",
                     scene.source_file, key, region.food_site));
-            TriangleMesh mesh = with_context(scene, key, [&] { return food_mesh(region, scene.spacing); });
+            TriangleMesh mesh =
+                with_context(scene, key, [&] { return food_mesh(region, scene.spacing); });
             transform(mesh, 1.0, region.food_offset);
             region.generated_mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
         });
@@ -169,9 +170,8 @@ SceneConfig expand_mouth(SceneConfig scene) {
         bool replaced = false;
         for (const MouthPartMesh& r : mc.replacements)
             if (r.part == name) {
-                mesh = with_context(scene, "mouth.part", [&] {
-                    return load_mesh(r.mesh_file, r.mesh_scale);
-                });
+                mesh = with_context(scene, "mouth.part",
+                                    [&] { return load_mesh(r.mesh_file, r.mesh_scale); });
                 rotate(mesh, r.rotate_deg);
                 transform(mesh, 1.0, r.translate);
                 replaced = true;
@@ -209,7 +209,8 @@ SceneConfig expand_mouth(SceneConfig scene) {
     }
 
     for_each_food(scene, [&](ShapeConfig& region, const std::string& key) {
-        TriangleMesh mesh = with_context(scene, key, [&] { return food_mesh(region, scene.spacing); });
+        TriangleMesh mesh =
+            with_context(scene, key, [&] { return food_mesh(region, scene.spacing); });
         Vec3 at = region.food_offset;
         if (region.food_site != "none") {
             const double clearance =
@@ -217,8 +218,8 @@ SceneConfig expand_mouth(SceneConfig scene) {
             at = with_context(scene, key + ".site", [&] {
                 // Placed against the jaw opened by its angle at t = 0; a translation of the jaw
                 // at t = 0 (chewing starts open) carries the food resting on the lower teeth.
-                return place_food(mesh, mouth, parse_food_site(region.food_site),
-                                  opening_at_start, region.food_offset, clearance) +
+                return place_food(mesh, mouth, parse_food_site(region.food_site), opening_at_start,
+                                  region.food_offset, clearance) +
                        jaw_at_start.translation;
             });
         }

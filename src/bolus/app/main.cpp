@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "bolus/anatomy/anatomy_command.hpp"
 #include "bolus/app/bench.hpp"
 #include "bolus/app/sweep.hpp"
 #include "bolus/core/error.hpp"
@@ -104,24 +105,40 @@ int main(int argc, char** argv) {
     auto* reference =
         app.add_subcommand("scene-reference", "Print the scene file reference (Markdown)");
 
+    std::string anatomy_out = "out/anatomy";
+    std::vector<std::string> anatomy_sets;
+    bool anatomy_quiet = false;
+    auto* anatomy = app.add_subcommand(
+        "anatomy", "Build the procedural mouth and write its parts (STL, OBJ, anatomy.json)");
+    anatomy->add_option("--out,-o", anatomy_out, "Output folder (default: out/anatomy)");
+    anatomy
+        ->add_option("--set", anatomy_sets,
+                     "Override a mouth parameter (SI units), e.g. mesh_cell=0.0005")
+        ->take_all();
+    anatomy->add_flag("--quiet,-q", anatomy_quiet, "No dimension table");
+
     bolus::SweepOptions sweep_options;
     double sweep_end_time = -1;
     auto* sweep = app.add_subcommand(
-        "sweep", "Run every [[variant]] of a scene as its own run, a few at a time, and gather "
-                 "their probes (exit 3 when a variant failed)");
-    sweep->add_option("scene", sweep_options.scene,
-                      "Scene file or built-in scene name (see `bolus list`)")
+        "sweep",
+        "Run every [[variant]] of a scene as its own run, a few at a time, and gather "
+        "their probes (exit 3 when a variant failed)");
+    sweep
+        ->add_option("scene", sweep_options.scene,
+                     "Scene file or built-in scene name (see `bolus list`)")
         ->required();
     sweep->add_option("--out,-o", sweep_options.out_dir,
                       "Output folder (default: out/<scene name>-sweep)");
-    sweep->add_option("--jobs", sweep_options.jobs,
-                      "Variants run at once, each with cores / jobs threads (default: 2)")
+    sweep
+        ->add_option("--jobs", sweep_options.jobs,
+                     "Variants run at once, each with cores / jobs threads (default: 2)")
         ->check(CLI::PositiveNumber);
     sweep->add_option("--end-time", sweep_end_time,
                       "Simulated time to stop every run at, s (overrides simulation.end_time)");
-    sweep->add_option("--set", sweep_options.overrides,
-                      "Override a scene value in every variant (before the variant's own): "
-                      "key=value")
+    sweep
+        ->add_option("--set", sweep_options.overrides,
+                     "Override a scene value in every variant (before the variant's own): "
+                     "key=value")
         ->take_all();
     sweep->add_option("--only", sweep_options.only, "Run only these variants: --only a,b")
         ->delimiter(',');
@@ -133,8 +150,9 @@ int main(int argc, char** argv) {
     double render_time = -1;
     auto* render = app.add_subcommand(
         "render", "PNG pictures (front, side, top) of a run's frame or of a scene at t = 0");
-    render->add_option("target", render_args.target,
-                       "Run folder (with run.pvd), scene file or built-in scene name")
+    render
+        ->add_option("target", render_args.target,
+                     "Run folder (with run.pvd), scene file or built-in scene name")
         ->required();
     render->add_option("--time,-t", render_time, "Frame nearest this time, s (default: the last)");
     render->add_option("--field,-f", render_args.field,
@@ -187,6 +205,10 @@ int main(int argc, char** argv) {
             report.units_guess = raw.units_guess;
             report.units_explanation = raw.units_explanation;
             fmt::print("{}", bolus::format_report(report));
+            return 0;
+        }
+        if (*anatomy) {
+            bolus::run_anatomy_command(anatomy_out, anatomy_sets, anatomy_quiet);
             return 0;
         }
         if (*sweep) {

@@ -49,12 +49,12 @@ const std::vector<TongueKey>& tongue_stir_keys() {
         };
         // time  pitch of joint 1, of joints 2 and 3, yaw of joint 1, of joint 2
         const Row rows[] = {
-            {0.00, 0, 0, 0, 0},       // at rest, above the saliva
-            {0.15, -4, -12, 10, 6},   // the tip dips in on the left
-            {0.40, 2, -10, -10, -6},  // sweeps right and back (the tip curls back up)
-            {0.60, -6, -20, -12, -6}, // dips deeper on the right
-            {0.80, -6, -20, 12, 6},   // and on the left
-            {1.00, 6, 8, 0, 0},       // rises out
+            {0.00, 0, 0, 0, 0},        // at rest, above the saliva
+            {0.15, -4, -12, 10, 6},    // the tip dips in on the left
+            {0.40, 2, -10, -10, -6},   // sweeps right and back (the tip curls back up)
+            {0.60, -6, -20, -12, -6},  // dips deeper on the right
+            {0.80, -6, -20, 12, 6},    // and on the left
+            {1.00, 6, 8, 0, 0},        // rises out
         };
         std::vector<TongueKey> out;
         for (const Row& r : rows) {

@@ -35,10 +35,10 @@ MotionConfig bite_motion(const Vec3& hinge_point, const Vec3& hinge_axis, double
                          double gape_rad, double duration);
 
 struct ChewingCycle {
-    double vertical = 4e-3;         // A_z, m
+    double vertical = 4e-3;           // A_z, m
     double anteroposterior = 1.5e-3;  // A_y, m
-    double mediolateral = 0.5e-3;   // A_x, m, towards +x
-    double period = 1;              // s
+    double mediolateral = 0.5e-3;     // A_x, m, towards +x
+    double period = 1;                // s
 };
 MotionConfig chewing_motion(const ChewingCycle& cycle);
 

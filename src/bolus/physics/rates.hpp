@@ -114,7 +114,7 @@ struct RateWorkspace {
         std::vector<SymTensor3> gradient_moment;  // solids, with gradient_correction
         std::vector<Vec3> acceleration, drift;
         std::vector<double> density_rate;
-        std::vector<Vec3> force, torque;  // per wall body
+        std::vector<Vec3> force, torque;              // per wall body
         std::vector<double> contacts, contact_force;  // per wall body
     };
     std::vector<PairState> state;

@@ -76,7 +76,7 @@ struct ShapeConfig {
     std::string food, food_site = "none";
     Vec3 food_offset{0, 0, 0};
     Vec3 food_rotate_deg{0, 0, 0};
-    double food_volume = 0;     // m^3; 0: the paper's
+    double food_volume = 0;      // m^3; 0: the paper's
     double food_clearance = -1;  // m above the tooth; < 0: one spacing
     // A mesh made at run time (a placed food): used instead of mesh_file when set.
     std::shared_ptr<const TriangleMesh> generated_mesh;
@@ -152,7 +152,7 @@ struct WallConfig {
 struct MouthPartMesh {
     std::string part;  // a part name (anatomy/mouth.hpp)
     std::string mesh_file;
-    double mesh_scale = 1;  // metres per mesh unit
+    double mesh_scale = 1;     // metres per mesh unit
     Vec3 rotate_deg{0, 0, 0};  // about x, then y, then z, through the origin, after scaling
     Vec3 translate{0, 0, 0};   // m, last
 };

@@ -12,9 +12,9 @@
 
 #include <fmt/format.h>
 
-#include "bolus/core/error.hpp"
 #include "bolus/anatomy/foods.hpp"
 #include "bolus/anatomy/mouth.hpp"
+#include "bolus/core/error.hpp"
 #include "bolus/motion/profile.hpp"
 
 namespace bolus {
@@ -380,9 +380,10 @@ Table wall_table() {
         s::vec3("work_point")
             .optional()
             .with_unit("m")
-            .describe("A point of the wall (its rest position, before any motion) whose velocity gives "
-                      "the work the wall does on the particles, W = integral of F . v dt; "
-                      "left out, no work column."));
+            .describe(
+                "A point of the wall (its rest position, before any motion) whose velocity gives "
+                "the work the wall does on the particles, W = integral of F . v dt; "
+                "left out, no work column."));
     t.params.push_back(
         s::table("motion", motion_table())
             .optional()
@@ -509,8 +510,8 @@ Table mouth_table() {
                               .with_unit("m")
                               .describe("Added last, in the mouth's frame (+x right, +y "
                                         "forward, +z up; origin at the upper incisal point)."));
-    t.params.push_back(s::table_list("part", std::move(part))
-                           .describe("Parts replaced by your own meshes."));
+    t.params.push_back(
+        s::table_list("part", std::move(part)).describe("Parts replaced by your own meshes."));
     return t;
 }
 
@@ -827,8 +828,8 @@ Table build_scene_schema() {
     add(root, s::table_list("solid", solid_table()).describe("A solid body (food)."));
     Table variant;
     variant.doc = "One run of `bolus sweep`: this scene with some values changed.";
-    variant.params.push_back(s::string("name").describe(
-        "The variant's name (its output folder under the sweep's)."));
+    variant.params.push_back(
+        s::string("name").describe("The variant's name (its output folder under the sweep's)."));
     variant.params.push_back(
         s::string_list("set").describe("Overrides as `bolus run --set` takes them, e.g. "
                                        "\"material[0].yield_stress=110e3\"."));

@@ -49,8 +49,8 @@ std::vector<std::string> probe_columns(const Simulation& sim) {
                                   "kinetic_energy", "max_speed", "total_mass"};
     for (std::size_t b = 0; b < sim.walls().bodies().size(); ++b) {
         const std::string& name = sim.walls().bodies()[b].name;
-        for (const char* q : {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz", "contact_area",
-                              "contact_pressure"})
+        for (const char* q :
+             {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz", "contact_area", "contact_pressure"})
             c.push_back(name + "_" + q);
         if (sim.scene().walls[b].work_point) c.push_back(name + "_work");
     }
@@ -215,6 +215,7 @@ class Session {
                       sim_.particles().size());
             pvd_.add(sim_.time(), particles, 0, "particles");
             int part = 1;
+            sim_.sync_walls();
             for (const auto& w : sim_.walls().bodies()) {
                 // A fixed wall is written once and shown at every frame.
                 const std::string file =

@@ -8,6 +8,7 @@
 #include <unordered_set>
 
 #include "bolus/analysis/fragments.hpp"
+#include "bolus/anatomy/mouth_scene.hpp"
 #include "bolus/core/error.hpp"
 #include "bolus/core/parallel.hpp"
 #include "bolus/geometry/closest_point.hpp"
@@ -17,7 +18,6 @@
 #include "bolus/geometry/mesh_edges.hpp"
 #include "bolus/geometry/mesh_io.hpp"
 #include "bolus/geometry/mesh_report.hpp"
-#include "bolus/anatomy/mouth_scene.hpp"
 #include "bolus/geometry/shapes.hpp"
 #include "bolus/integrate/predictor_corrector.hpp"
 #include "bolus/physics/solid/plasticity.hpp"
@@ -125,6 +125,10 @@ Simulation::Simulation(SceneConfig scene) : scene_(expand_mouth(std::move(scene)
     materials_ = s.materials;
     if (!s.solids.empty()) declare_solid_fields();
     build_walls();
+    // The walls where they are at t = 0 (a bite starts with the jaw open) before the fills
+    // keep clear of them.
+    walls_.move_all_vertices(0);
+    walls_.update_all_samples();
     fill_bodies();
     fill_solids();
     if (store_.size() == 0)
@@ -153,7 +157,7 @@ Simulation::Simulation(SceneConfig scene) : scene_(expand_mouth(std::move(scene)
 
     // The first evaluation, at t = 0, gives the rates the first prediction uses.
     rebuild_lists();
-    walls_.move_vertices(0);
+    walls_.move_all_vertices(0);
     walls_.update_samples(active_samples_);
     evaluate(store_[f_.position], store_[f_.velocity], store_[f_.density],
              has_solids() ? std::span<const Mat3>(store_[f_.deviatoric_stress])
@@ -417,11 +421,8 @@ bool Simulation::lists_need_rebuild() const {
             periodic ? box_.separation(x[i], position_at_build_[i]) : x[i] - position_at_build_[i];
         return norm(d) + 0.5 * dt_ * norm(v[i]);
     });
-    double wall_speed = 0;
-    for (const auto& body : walls_.bodies())
-        if (body.moving())
-            for (const Vec3& u : body.vertex_velocity) wall_speed = std::max(wall_speed, norm2(u));
-    const double wall = walls_.max_displacement_since_build() + 0.5 * dt_ * std::sqrt(wall_speed);
+    const double wall =
+        walls_.max_displacement_since_build(time_) + 0.5 * dt_ * walls_.max_speed(time_);
     // Two particles close in by at most twice the largest travel; a particle and a wall by the
     // sum of theirs.
     return 2 * particle > skin_ || particle + wall > skin_;
@@ -442,6 +443,7 @@ void Simulation::rebuild_lists() {
     position_at_build_.assign(xs.begin(), xs.end());
 
     // Wall samples: only those within reach of the particles' bounding box take part.
+    walls_.move_all_vertices(time_);
     walls_.update_all_samples();
     const WallSamples& ws = walls_.samples();
     Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
@@ -476,7 +478,8 @@ void Simulation::rebuild_lists() {
             active_samples_.push_back(k);
         }
     wall_pairs_.remap(local);
-    walls_.mark_built();
+    walls_.set_active(active_samples_);
+    walls_.mark_built(time_);
     rebuild_requested_ = false;
     ++rebuilds_;
 }
@@ -852,8 +855,11 @@ std::size_t Simulation::bytes_per_particle() const {
 }
 
 nlohmann::json Simulation::checkpoint_state() const {
-    return {{"time", time_},         {"dt", dt_},          {"step", step_},
-            {"rebuilds", rebuilds_}, {"wall_work", wall_work_}};
+    return {{"time", time_},
+            {"dt", dt_},
+            {"step", step_},
+            {"rebuilds", rebuilds_},
+            {"wall_work", wall_work_}};
 }
 
 void Simulation::restore(const nlohmann::json& state) {
@@ -861,9 +867,8 @@ void Simulation::restore(const nlohmann::json& state) {
     dt_ = state.at("dt").get<double>();
     step_ = state.at("step").get<long long>();
     rebuilds_ = state.at("rebuilds").get<std::size_t>();
-    if (state.contains("wall_work"))
-        wall_work_ = state.at("wall_work").get<std::vector<double>>();
-    walls_.move_vertices(time_);
+    if (state.contains("wall_work")) wall_work_ = state.at("wall_work").get<std::vector<double>>();
+    walls_.move_all_vertices(time_);
     rebuild_requested_ = true;
 }
 

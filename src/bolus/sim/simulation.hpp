@@ -85,6 +85,9 @@ class Simulation {
     };
     FragmentReport update_derived_fields();
     const Walls& walls() const { return walls_; }
+    // Moves every wall vertex to the current time (steps move only those near particles):
+    // call before reading whole wall meshes, for output.
+    void sync_walls() { walls_.move_all_vertices(time_); }
     // Reaction force and torque (about each body's torque point) of the last evaluation.
     const std::vector<Vec3>& wall_force() const { return rates_.wall_force; }
     const std::vector<Vec3>& wall_torque() const { return rates_.wall_torque; }

@@ -1,6 +1,7 @@
 #include "bolus/sim/walls.hpp"
 
 #include <algorithm>
+#include <array>
 
 #include "bolus/core/parallel.hpp"
 #include "bolus/geometry/surface_sampling.hpp"
@@ -12,6 +13,8 @@ void Walls::add(WallBody body, double spacing) {
     if (body.vertices.empty()) body.vertices = body.rest_mesh.vertices;
     body.vertex_velocity.assign(body.vertices.size(), Vec3{});
     body.vertices_at_build = body.vertices;
+    body.rest_bounds = bounding_box(body.rest_mesh);
+    if (body.motion) body.pose_at_build = body.motion->pose(0);
     const auto samples = sample_surface(body.rest_mesh, spacing);
 
     std::vector<std::uint32_t> per_triangle(body.rest_mesh.triangles.size(), 0);
@@ -33,27 +36,87 @@ void Walls::add(WallBody body, double spacing) {
     for (std::size_t s = n - samples.size(); s < n; ++s) update_sample(s);
 }
 
+namespace {
+
+// The eight corners of a box: a rigid map moves every point of the box by at most what it
+// moves one of them (the displacement and the velocity are affine in the point).
+std::array<Vec3, 8> corners(const Box& b) {
+    std::array<Vec3, 8> c;
+    for (int k = 0; k < 8; ++k)
+        c[k] = {(k & 1) ? b.max.x : b.min.x, (k & 2) ? b.max.y : b.min.y,
+                (k & 4) ? b.max.z : b.min.z};
+    return c;
+}
+
+// Moves vertices `which` (all when null) of `body` to time t.
+void move_body(WallBody& body, double t, const std::vector<std::uint32_t>* which) {
+    if (body.skin) {
+        body.skin->deform(t, body.rest_mesh.vertices, body.vertices, body.vertex_velocity);
+        if (!body.motion) return;
+        // Then carried rigidly: x = R s + ..., v = R s' + the rigid velocity at x.
+        const Pose pose = body.motion->pose(t);
+        for (std::size_t v = 0; v < body.vertices.size(); ++v) {
+            body.vertices[v] = pose.apply(body.vertices[v]);
+            body.vertex_velocity[v] = pose.rotate(body.vertex_velocity[v]) +
+                                      body.motion->velocity_of(body.vertices[v], t);
+        }
+        return;
+    }
+    const Pose pose = body.motion->pose(t);
+    const auto move = [&](std::size_t v) {
+        body.vertices[v] = pose.apply(body.rest_mesh.vertices[v]);
+        body.vertex_velocity[v] = body.motion->velocity_of(body.vertices[v], t);
+    };
+    if (which) {
+        for (const std::uint32_t v : *which) move(v);
+    } else {
+        parallel_for(body.vertices.size(), move);
+    }
+}
+
+}  // namespace
+
 void Walls::move_vertices(double t) {
-    for (auto& body : bodies_) {
+    for (std::size_t b = 0; b < bodies_.size(); ++b)
+        if (bodies_[b].moving())
+            move_body(bodies_[b], t, active_set_ ? &active_vertices_[b] : nullptr);
+}
+
+void Walls::move_all_vertices(double t) {
+    for (auto& body : bodies_)
+        if (body.moving()) move_body(body, t, nullptr);
+}
+
+void Walls::set_active(std::span<const std::uint32_t> samples) {
+    active_vertices_.assign(bodies_.size(), {});
+    std::vector<std::vector<char>> seen(bodies_.size());
+    for (std::size_t b = 0; b < bodies_.size(); ++b)
+        if (bodies_[b].moving()) seen[b].assign(bodies_[b].vertices.size(), 0);
+    for (const std::uint32_t k : samples) {
+        const std::uint32_t b = samples_.body[k];
+        if (!bodies_[b].moving()) continue;
+        for (const std::uint32_t v : bodies_[b].rest_mesh.triangles[samples_.triangle[k]])
+            if (!seen[b][v]) {
+                seen[b][v] = 1;
+                active_vertices_[b].push_back(v);
+            }
+    }
+    active_set_ = true;
+}
+
+double Walls::max_speed(double t) const {
+    double fastest = 0;
+    for (const auto& body : bodies_) {
         if (!body.moving()) continue;
         if (body.skin) {
-            body.skin->deform(t, body.rest_mesh.vertices, body.vertices, body.vertex_velocity);
-            if (!body.motion) continue;
-            // Then carried rigidly: x = R s + ..., v = R s' + the rigid velocity at x.
-            const Pose pose = body.motion->pose(t);
-            for (std::size_t v = 0; v < body.vertices.size(); ++v) {
-                body.vertices[v] = pose.apply(body.vertices[v]);
-                body.vertex_velocity[v] = pose.rotate(body.vertex_velocity[v]) +
-                                          body.motion->velocity_of(body.vertices[v], t);
-            }
+            for (const Vec3& u : body.vertex_velocity) fastest = std::max(fastest, norm(u));
             continue;
         }
         const Pose pose = body.motion->pose(t);
-        for (std::size_t v = 0; v < body.vertices.size(); ++v) {
-            body.vertices[v] = pose.apply(body.rest_mesh.vertices[v]);
-            body.vertex_velocity[v] = body.motion->velocity_of(body.vertices[v], t);
-        }
+        for (const Vec3& c : corners(body.rest_bounds))
+            fastest = std::max(fastest, norm(body.motion->velocity_of(pose.apply(c), t)));
     }
+    return fastest;
 }
 
 void Walls::update_sample(std::size_t s) {
@@ -84,18 +147,30 @@ void Walls::update_all_samples() {
     parallel_for(samples_.size(), [&](std::size_t s) { update_sample(s); });
 }
 
-double Walls::max_displacement_since_build() const {
+double Walls::max_displacement_since_build(double t) const {
     double worst = 0;
     for (const auto& body : bodies_) {
         if (!body.moving()) continue;
-        for (std::size_t v = 0; v < body.vertices.size(); ++v)
-            worst = std::max(worst, norm2(body.vertices[v] - body.vertices_at_build[v]));
+        if (body.skin) {
+            for (std::size_t v = 0; v < body.vertices.size(); ++v)
+                worst = std::max(worst, norm2(body.vertices[v] - body.vertices_at_build[v]));
+            continue;
+        }
+        const Pose now = body.motion->pose(t);
+        for (const Vec3& c : corners(body.rest_bounds))
+            worst = std::max(worst, norm2(now.apply(c) - body.pose_at_build.apply(c)));
     }
     return std::sqrt(worst);
 }
 
-void Walls::mark_built() {
-    for (auto& body : bodies_) body.vertices_at_build = body.vertices;
+void Walls::mark_built(double t) {
+    for (auto& body : bodies_) {
+        if (!body.moving()) continue;
+        if (body.skin)
+            body.vertices_at_build = body.vertices;
+        else
+            body.pose_at_build = body.motion->pose(t);
+    }
 }
 
 }  // namespace bolus

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "bolus/core/vec3.hpp"
+#include "bolus/geometry/box.hpp"
 #include "bolus/geometry/triangle_mesh.hpp"
 #include "bolus/motion/rigid_motion.hpp"
 #include "bolus/motion/skinning.hpp"
@@ -35,7 +36,9 @@ struct WallBody {
     std::optional<SkinnedMotion> skin;
     bool flip_normals = false;
     Vec3 torque_point{0, 0, 0};
-    std::vector<Vec3> vertices_at_build;  // where the vertices were at the last list build
+    std::vector<Vec3> vertices_at_build;  // skinned: where the vertices were at the last build
+    Pose pose_at_build;                   // rigid: where the body was at the last build
+    Box rest_bounds;                      // of the rest mesh (bounds a rigid body's motion)
 
     bool moving() const { return motion.has_value() || skin.has_value(); }
 };
@@ -57,16 +60,26 @@ class Walls {
     // Adds a body and samples its surface at `spacing`.
     void add(WallBody body, double spacing);
 
-    // Moves every moving body's vertices (and their velocities) to time t.
+    // Moves the moving bodies' vertices (and their velocities) to time t: of a rigid body only
+    // the vertices of the triangles the active samples lie on (set_active), of a skinned body
+    // all. A mouth has ~10^5 vertices, of which the food touches a few hundred.
     void move_vertices(double t);
+    // Every vertex of every moving body (for output and list builds).
+    void move_all_vertices(double t);
+    // The samples the particles are near (from the last list build); until the first call,
+    // every vertex is active.
+    void set_active(std::span<const std::uint32_t> samples);
+    // The fastest any point of a moving body moves at time t (a bound, m/s).
+    double max_speed(double t) const;
     // Recomputes position, velocity and normal of the listed samples from their vertices.
     void update_samples(std::span<const std::uint32_t> samples);
     void update_all_samples();
 
-    // The largest distance any wall point has moved since mark_built() (bounds every sample:
-    // a sample is a convex combination of its triangle's vertices).
-    double max_displacement_since_build() const;
-    void mark_built();
+    // The largest distance any wall point has moved between mark_built() and time t (bounds
+    // every sample: a sample is a convex combination of its triangle's vertices; a rigid body's
+    // points move by at most what the corners of its rest bounding box move).
+    double max_displacement_since_build(double t) const;
+    void mark_built(double t);
 
     const std::vector<WallBody>& bodies() const { return bodies_; }
     const WallSamples& samples() const { return samples_; }
@@ -77,6 +90,8 @@ class Walls {
 
     std::vector<WallBody> bodies_;
     WallSamples samples_;
+    std::vector<std::vector<std::uint32_t>> active_vertices_;  // per body; empty: all
+    bool active_set_ = false;
 };
 
 }  // namespace bolus
