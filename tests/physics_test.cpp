@@ -144,7 +144,7 @@ std::pair<std::vector<Vec3>, std::vector<double>> rates_without_walls(const Clou
     wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * s.h, box);
     std::vector<Vec3> a(c.x.size());
     std::vector<double> drho(c.x.size());
-    Rates r{a, drho, {}, {}, {}, {}};
+    Rates r{a, drho, {}, {}, {}, {}, {}, {}};
     RateWorkspace work;
     evaluate_rates({c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0}, SolidView{}, pairs, WallView{},
                    wall_pairs, s, r, work);
@@ -171,7 +171,7 @@ TEST(Rates, ParticlePairsConserveMomentum) {
     wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * s.h, box);
     std::vector<Vec3> a(c.x.size());
     std::vector<double> drho(c.x.size());
-    Rates r{a, drho, {}, {}, {}, {}};
+    Rates r{a, drho, {}, {}, {}, {}, {}, {}};
     RateWorkspace work;
     const ParticleView view{c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0};
     for (KernelKind k : {KernelKind::cubic_spline, KernelKind::wendland_c2}) {
