@@ -31,9 +31,10 @@ target_compile_definitions(bolus_core PUBLIC
 target_link_libraries(bolus_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt CLI11::CLI11
   nlohmann_json::nlohmann_json assimp::assimp Eigen3::Eigen PkgConfig::TOMLPP)
 
-# Built-in scenes: scenes/*.toml compiled into bolus_core as a generated source (outside src/,
+# Built-in scenes: scenes/*.toml and scenes/paper/*.toml compiled into bolus_core as a generated source (outside src/,
 # so the glob above never sees it), regenerated whenever a scene file changes.
-file(GLOB BOLUS_SCENE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.toml)
+file(GLOB BOLUS_SCENE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.toml
+  ${PROJECT_SOURCE_DIR}/scenes/paper/*.toml)
 string(REPLACE ";" "|" BOLUS_SCENE_LIST "${BOLUS_SCENE_FILES}")
 set(BOLUS_EMBEDDED_SCENES ${PROJECT_BINARY_DIR}/generated/embedded_scenes.cpp)
 add_custom_command(OUTPUT ${BOLUS_EMBEDDED_SCENES}

@@ -123,6 +123,7 @@ struct SolidConfig {
 struct ProbeRegionConfig {
     std::string name;
     Vec3 min, max;
+    std::string around;  // a solid's name: min and max are offsets from its centroid at t = 0
 };
 
 // A wall body: a triangle mesh (from a file or a primitive box), sampled at about the particle
@@ -189,7 +190,8 @@ struct SceneConfig {
 
     // [simulation]
     double end_time = 1;            // s
-    double output_interval = 0.05;  // s between VTU frames and probe rows
+    double output_interval = 0.05;  // s between VTU frames (each with a probe row)
+    double probe_interval = 0;      // s between probe rows; 0: output_interval
     double spacing = 0.01;          // dx, m: the lattice spacing of the fill
     double h_over_dx = 1.3;         // smoothing length ratio
     KernelKind kernel = KernelKind::cubic_spline;

@@ -635,6 +635,11 @@ Table probe_region_table() {
     t.params.push_back(s::string("name").describe("The region's name, the prefix of its columns."));
     t.params.push_back(s::vec3("min").with_unit("m").describe("The lowest corner."));
     t.params.push_back(s::vec3("max").with_unit("m").describe("The highest corner."));
+    t.params.push_back(
+        s::string("around")
+            .with_default(std::string())
+            .describe("A solid's name: `min` and `max` are then offsets from that solid's "
+                      "centroid at t = 0 (a section through a food placed at run time)."));
     return t;
 }
 
@@ -653,13 +658,25 @@ Table build_scene_schema() {
                  .with_unit("s")
                  .above(0)
                  .describe("The simulated time at which the run stops."));
+    add(sim, s::number("probe_interval")
+                 .with_default(d.probe_interval)
+                 .with_unit("s")
+                 .at_least(0)
+                 .describe("Simulated time between rows of probes.csv (forces, statistics); 0 "
+                           "writes them with the frames only."));
     add(sim, s::number("output_interval")
                  .with_default(d.output_interval)
                  .with_unit("s")
                  .above(0)
                  .describe("The simulated time between output frames and probe rows."));
     add(sim, s::number("spacing").with_default(d.spacing).with_unit("m").above(0).describe(
-                 "The particle spacing dx of the initial lattice."));
+                 "The particle spacing dx of the initial lattice (times resolution_factor)."));
+    add(sim, s::number("resolution_factor")
+                 .with_default(1.0)
+                 .with_unit("1")
+                 .above(0)
+                 .describe("Multiplies `spacing`, for quick runs: 2 has twice the spacing, an "
+                           "eighth of the particles and about a sixteenth of the cost."));
     add(sim, s::number("h_over_dx")
                  .with_default(d.h_over_dx)
                  .with_unit("1")
@@ -857,7 +874,8 @@ class Converter {
         const s::Reader sim = *root.table("simulation");
         c.end_time = sim.number("end_time");
         c.output_interval = sim.number("output_interval");
-        c.spacing = sim.number("spacing");
+        c.probe_interval = sim.number("probe_interval");
+        c.spacing = sim.number("spacing") * sim.number("resolution_factor");
         c.h_over_dx = sim.number("h_over_dx");
         c.kernel = value_of(kernel_kinds, sim.string("kernel"));
         c.gravity = sim.vec3("gravity");
@@ -956,8 +974,18 @@ class Converter {
             for (const auto& inc : so.table_list("inclusion")) material_known(inc);
         }
         for (const auto& pr : root.table_list("probe_region")) {
-            ProbeRegionConfig r{pr.string("name"), pr.vec3("min"), pr.vec3("max")};
+            ProbeRegionConfig r{pr.string("name"), pr.vec3("min"), pr.vec3("max"),
+                                pr.string("around")};
             above_min(pr, r.min, r.max);
+            if (!r.around.empty()) {
+                std::vector<std::string> names;
+                for (const auto& so : c.solids) names.push_back(so.name);
+                if (std::find(names.begin(), names.end(), r.around) == names.end())
+                    errors_.error(pr.where("around"), pr.path("around"),
+                                  fmt::format("no solid is called \"{}\" (the solids: {})",
+                                              r.around,
+                                              names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "))));
+            }
             c.probe_regions.push_back(r);
         }
         return c;

@@ -39,6 +39,11 @@ std::vector<StatGroup> stat_groups(const Simulation& sim) {
         g.has_box = true;
         g.box_min = r.min;
         g.box_max = r.max;
+        for (const auto& b : bodies)
+            if (!r.around.empty() && b.name == r.around) {
+                g.box_min += b.initial_centroid;
+                g.box_max += b.initial_centroid;
+            }
         groups.push_back(g);
     }
     return groups;
@@ -149,6 +154,8 @@ class Session {
           probes_(dir_ / "probes.csv", probe_columns(sim_),
                   resuming ? ProbeTable::Existing::append : ProbeTable::Existing::replace) {
         end_time_ = options.end_time ? *options.end_time : scene_.end_time;
+        probe_interval_ =
+            scene_.probe_interval > 0 ? scene_.probe_interval : scene_.output_interval;
         fs::create_directories(dir_ / "frames");
         fs::create_directories(dir_ / "checkpoints");
         if (!resuming) write_run_file();
@@ -159,6 +166,8 @@ class Session {
         const nlohmann::json state = load_checkpoint(latest, sim_.particles());
         sim_.restore(state.at("simulation"));
         next_output_ = state.at("next_output").get<double>();
+        next_probe_ = state.contains("next_probe") ? state.at("next_probe").get<double>()
+                                                   : next_output_;
         frame_ = state.at("frame").get<int>();
         // Frames and probe rows written after the checkpoint are written again.
         ProbeTable::truncate_after(dir_ / "probes.csv", sim_.time());
@@ -181,7 +190,10 @@ class Session {
                     sim_.step_count() - first_step >= options_.stop_after_steps)
                     break;
                 sim_.step();
-                if (sim_.time() >= next_output_ - 1e-12) write_output();
+                if (sim_.time() >= next_output_ - 1e-12)
+                    write_output();
+                else if (sim_.time() >= next_probe_ - 1e-12)
+                    write_probe_row();
                 if (checkpoint_due()) write_checkpoint();
                 progress(start, false);
             }
@@ -204,6 +216,16 @@ class Session {
                                     {"overrides", source_.overrides},
                                     {"end_time", end_time_}};
         write_file_atomically(dir_ / "run.json", run.dump(2));
+    }
+
+    // A probe row between frames (simulation.probe_interval).
+    void write_probe_row() {
+        probes_.append(probe_row(sim_));
+        advance_probe_time();
+    }
+
+    void advance_probe_time() {
+        while (next_probe_ <= sim_.time() + 1e-12) next_probe_ += probe_interval_;
     }
 
     void write_output() {
@@ -231,6 +253,7 @@ class Session {
         probes_.append(row);
         ++frame_;
         while (next_output_ <= sim_.time() + 1e-12) next_output_ += scene_.output_interval;
+        advance_probe_time();
     }
 
     bool checkpoint_due() const {
@@ -248,6 +271,7 @@ class Session {
     void write_checkpoint() {
         const nlohmann::json state = {{"simulation", sim_.checkpoint_state()},
                                       {"next_output", next_output_},
+                                      {"next_probe", next_probe_},
                                       {"frame", frame_}};
         const fs::path file =
             dir_ / "checkpoints" / fmt::format("step_{:012d}.bin", sim_.step_count());
@@ -348,6 +372,8 @@ class Session {
     ProbeTable probes_;
     double end_time_ = 0;
     double next_output_ = 0;
+    double next_probe_ = 0;
+    double probe_interval_ = 1e300;  // set from the scene in the constructor
     int frame_ = 0;
     Clock::time_point last_checkpoint_wall_{}, last_progress_{};
     long long progress_first_step_ = 0;

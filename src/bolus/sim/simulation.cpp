@@ -136,6 +136,17 @@ Simulation::Simulation(SceneConfig scene) : scene_(expand_mouth(std::move(scene)
             fmt::format("{}: the scene has no particles: add a [[fluid]] or a "
                         "[[solid]]",
                         s.source_file));
+    {
+        std::vector<double> count(bodies_.size(), 0);
+        const auto x = store_[f_.position];
+        const auto body = store_[f_.body];
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            bodies_[body[i]].initial_centroid += x[i];
+            count[body[i]] += 1;
+        }
+        for (std::size_t b = 0; b < bodies_.size(); ++b)
+            if (count[b] > 0) bodies_[b].initial_centroid /= count[b];
+    }
 
     settings_.kernel = s.kernel;
     settings_.h = h_;
@@ -182,9 +193,11 @@ std::vector<Vec3> Simulation::clear_of_walls(std::vector<Vec3> points) const {
         // A closed body facing inwards is a container: its inside is where the fluid goes.
         if (!open_edges(body.rest_mesh).empty()) continue;
         if (signed_volume(body.rest_mesh) * (body.flip_normals ? -1 : 1) <= 0) continue;
+        // Where the body is at t = 0 (a bite starts with the jaw open).
+        TriangleMesh now = body.rest_mesh;
+        now.vertices = body.vertices;
         std::unordered_set<long long> solid;
-        for (const Vec3& q :
-             lattice_points_inside(body.rest_mesh, lattice_block(bounding_box(body.rest_mesh), dx)))
+        for (const Vec3& q : lattice_points_inside(now, lattice_block(bounding_box(now), dx)))
             solid.insert(lattice_key(q));
         for (std::size_t i = 0; i < points.size(); ++i)
             if (solid.count(lattice_key(points[i]))) drop[i] = 1;

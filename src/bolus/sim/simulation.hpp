@@ -42,6 +42,7 @@ struct ParticleBody {
     TaitParams eos;     // fluid
     double viscosity;   // fluid
     int material = -1;  // solid: the body's main material (inclusions may differ)
+    Vec3 initial_centroid{0, 0, 0};  // of its particles at t = 0
     bool solid() const { return material >= 0; }
 };
 
