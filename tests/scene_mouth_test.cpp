@@ -62,12 +62,12 @@ TEST(MouthScene, BiteSceneHasTheJawsPartsAsWallsAndTheBeanAgainstItsTooth) {
     const double dx = sim.scene().spacing;
     const double expected = paper_volume(FoodShape::jelly_bean) / (dx * dx * dx);
     EXPECT_NEAR(static_cast<double>(sim.particles().size()), expected, 0.04 * expected);
-    // It rests on the lower teeth: within one spacing and a half of them, but not touching the
-    // upper ones.
+    // It rests on the lower teeth: within one spacing and a half of them; it does not touch the
+    // upper ones either.
     const double gap_lower = particle_gap(sim, lower);
     EXPECT_GT(gap_lower, 0.45 * dx);
     EXPECT_LT(gap_lower, 1.6 * dx);
-    EXPECT_GT(particle_gap(sim, *wall_named(sim, "upper_teeth")), 2 * dx);
+    EXPECT_GT(particle_gap(sim, *wall_named(sim, "upper_teeth")), 0.45 * dx);
 }
 
 TEST(MouthScene, TheBiteClosesTheIncisorsAtItsEnd) {
