@@ -2,6 +2,8 @@
 // run stopped after a checkpoint and resumed ends bitwise identical to an uninterrupted one.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "test_files.hpp"
 
 #include <filesystem>
@@ -31,12 +33,17 @@ fs::path fresh_dir(const std::string& name) {
 }  // namespace
 
 TEST(Runner, EveryBuiltinSceneRunsAFewSteps) {
+    // The paper's scenes at a coarse resolution (their full-size counts: scene_paper_test.cpp).
+    const std::set<std::string> paper = {"saliva-tongue", "jelly-bean-bite", "jelly-baby-chew",
+                                         "candy-bite", "candy-crush"};
     for (const std::string& name : builtin_scene_names()) {
         RunOptions options;
         options.out_dir = fresh_dir("smoke_" + name);
         options.quiet = true;
         options.stop_after_steps = 3;
-        const SceneSource source = read_scene_source(name, {});
+        std::vector<std::string> overrides;
+        if (paper.count(name)) overrides.push_back("simulation.resolution_factor=3");
+        const SceneSource source = read_scene_source(name, overrides);
         const RunResult r = run_scene(source, options);
         EXPECT_EQ(r.steps, 3) << name;
         EXPECT_GT(r.particles, 0u) << name;

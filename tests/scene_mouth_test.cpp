@@ -34,9 +34,8 @@ double particle_gap(const Simulation& sim, const WallBody& body) {
     double best = 1e300;
     for (const Vec3& p : x)
         for (const auto& t : body.rest_mesh.triangles) {
-            const Vec3 c =
-                closest_point_on_triangle(p, body.vertices[t[0]], body.vertices[t[1]],
-                                          body.vertices[t[2]]);
+            const Vec3 c = closest_point_on_triangle(p, body.vertices[t[0]], body.vertices[t[1]],
+                                                     body.vertices[t[2]]);
             best = std::min(best, norm(p - c));
         }
     return best;
@@ -163,8 +162,8 @@ parts = ["upper_teeth", "lower_teef"]
 }
 
 TEST(MouthScene, PartsCanBeTheRealArtiSynthTeeth) {
-    const std::filesystem::path dir = std::filesystem::path(BOLUS_SHARED_DIR) / "data" /
-                                      "meshes" / "artisynth";
+    const std::filesystem::path dir =
+        std::filesystem::path(BOLUS_SHARED_DIR) / "data" / "meshes" / "artisynth";
     if (!std::filesystem::exists(dir / "lowerteeth.obj"))
         GTEST_SKIP() << "no ArtiSynth meshes at " << dir;
     const std::string text = R"(
@@ -182,12 +181,14 @@ hinge_point = [0, -0.08, 0.03]
 hinge_axis = [1, 0, 0]
 [[mouth.part]]
 name = "upper_teeth"
-file = ")" + (dir / "upperteeth.obj").string() + R"("
+file = ")" + (dir / "upperteeth.obj").string() +
+                             R"("
 rotate = [0, 0, 90]
 translate = [0, 0.11, -0.07]
 [[mouth.part]]
 name = "lower_teeth"
-file = ")" + (dir / "lowerteeth.obj").string() + R"("
+file = ")" + (dir / "lowerteeth.obj").string() +
+                             R"("
 rotate = [0, 0, 90]
 translate = [0, 0.11, -0.07]
 [[material]]

@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <numbers>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "bolus/anatomy/food_placement.hpp"
 #include "bolus/anatomy/foods.hpp"
@@ -86,6 +88,22 @@ ProfileConfig keyed(const std::string& file, const std::string& column, double s
     return p;
 }
 
+// The mouth is the same for every scene with the same parameters (a sweep's variants, a test
+// suite's scenes): the last one built is kept (building takes a second or two).
+const Mouth& cached_mouth(const MouthParameters& params,
+                          const std::vector<std::string>& overrides) {
+    static std::mutex lock;
+    static std::string key;
+    static std::unique_ptr<Mouth> mouth;
+    const std::string wanted = fmt::format("{}|{}", fmt::join(overrides, ";"), params.gape_deg);
+    std::lock_guard<std::mutex> guard(lock);
+    if (!mouth || key != wanted) {
+        mouth = std::make_unique<Mouth>(build_mouth(params));
+        key = wanted;
+    }
+    return *mouth;
+}
+
 }  // namespace
 
 SceneConfig expand_mouth(SceneConfig scene) {
@@ -112,7 +130,8 @@ SceneConfig expand_mouth(SceneConfig scene) {
             return 0;
         });
     params.gape_deg = mc.gape_deg;
-    const Mouth mouth = with_context(scene, "mouth", [&] { return build_mouth(params); });
+    const Mouth& mouth = with_context(
+        scene, "mouth", [&]() -> const Mouth& { return cached_mouth(params, mc.parameters); });
 
     const Vec3 hinge_point = mc.hinge_point ? *mc.hinge_point : mouth.hinge_axis_point();
     const Vec3 hinge_axis = mc.hinge_axis ? normalized(*mc.hinge_axis) : mouth.hinge_axis();
