@@ -319,6 +319,22 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                                (si.rho * rho0_i * (r2 + eta2))) *
                               r;
                 }
+                if constexpr (Solids) {
+                    // The paper's solid-wall pairs in eq. 6's viscous sum: Monaghan's artificial
+                    // viscosity with the wall sample as a particle of the solid's rest density
+                    // moving with the wall. It damps the approach (a food does not bounce off
+                    // a tooth); sliding stays free (Pi is zero for v . r >= 0).
+                    if (!ti.fluid && s.solid_wall_viscosity) {
+                        const double v_dot_r = dot(si.v - w.velocity[k], r);
+                        if (v_dot_r < 0) {
+                            const double F = kernel.gradient_factor(std::sqrt(r2));
+                            const double m_k = rho0_i * w.area[k] * dx;
+                            const double pi = monaghan_viscosity(
+                                v_dot_r, r2, eta2, h, ti.sound_speed, 0.5 * (si.rho + rho0_i), av);
+                            a_wall -= (m_k * pi * F) * r;
+                        }
+                    }
+                }
                 a_i += a_wall;
                 // The reaction on the wall body, summed here and added to the thread's totals
                 // once per body and particle: a write per pair would bounce the totals' cache

@@ -12,7 +12,8 @@
 // only pushes: each side's pressure, its tensile part dropped for solids, and the artificial
 // viscosity (solid-solid) or the fluid's viscous term (solid-fluid). Solids meet walls through
 // the penalty with their own sound speed, D = strength c_a^2, and no friction (the paper's
-// frictionless food-teeth contact).
+// frictionless food-teeth contact), with the wall sample in the artificial viscosity sum as
+// the paper includes wall pairs in eq. 6's viscous term (it damps the approach only).
 // Optional, off unless the scene asks: density diffusion (delta-SPH, Molteni & Colagrossi
 // 2009) and XSPH drift (Monaghan 1989).
 #pragma once
@@ -76,6 +77,7 @@ struct RateSettings {
     ArtificialViscosity artificial_viscosity{};
     ArtificialStress artificial_stress{};
     bool gradient_correction = false;  // velocity gradient times M^{-1} (rates.cpp)
+    bool solid_wall_viscosity = true;  // solid-wall pairs in the artificial viscosity sum
 };
 
 struct Rates {

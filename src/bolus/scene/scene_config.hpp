@@ -219,6 +219,7 @@ struct SceneConfig {
     ArtificialStress artificial_stress{};
     double solid_courant = 0.5;       // eq. 13's factor
     bool gradient_correction = true;  // the velocity gradient made exact for linear fields
+    bool wall_viscosity = true;       // solid-wall pairs in the artificial viscosity (paper)
     int fragment_min_particles = 5;
 
     // [output]

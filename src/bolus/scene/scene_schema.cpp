@@ -795,6 +795,12 @@ Table build_scene_schema() {
                    .above(0)
                    .at_most(1)
                    .describe("The factor of eq. 13, dt = courant h / c."));
+    add(solid, s::boolean("wall_viscosity")
+                   .with_default(d.wall_viscosity)
+                   .describe("Include solid-wall pairs in the artificial viscosity sum, as the "
+                             "paper includes wall pairs in eq. 6's viscous term: it damps a "
+                             "food's approach to a tooth (no bouncing off); sliding stays "
+                             "frictionless."));
     add(solid, s::boolean("gradient_correction")
                    .with_default(d.gradient_correction)
                    .describe("Correct the SPH velocity gradient of eqs. 11-12 so that it is exact "
@@ -942,6 +948,7 @@ class Converter {
                                static_cast<int>(sn.integer("artificial_stress_exponent"))};
         c.solid_courant = sn.number("courant");
         c.gradient_correction = sn.boolean("gradient_correction");
+        c.wall_viscosity = sn.boolean("wall_viscosity");
         c.fragment_min_particles = static_cast<int>(sn.integer("fragment_min_particles"));
 
         std::map<std::string, std::string> material_at;  // name -> location
@@ -981,10 +988,11 @@ class Converter {
                 std::vector<std::string> names;
                 for (const auto& so : c.solids) names.push_back(so.name);
                 if (std::find(names.begin(), names.end(), r.around) == names.end())
-                    errors_.error(pr.where("around"), pr.path("around"),
-                                  fmt::format("no solid is called \"{}\" (the solids: {})",
-                                              r.around,
-                                              names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "))));
+                    errors_.error(
+                        pr.where("around"), pr.path("around"),
+                        fmt::format(
+                            "no solid is called \"{}\" (the solids: {})", r.around,
+                            names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "))));
             }
             c.probe_regions.push_back(r);
         }
