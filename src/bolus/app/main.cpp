@@ -14,6 +14,7 @@
 #include "bolus/geometry/mesh_io.hpp"
 #include "bolus/geometry/mesh_report.hpp"
 #include "bolus/render/render_command.hpp"
+#include "bolus/report/report.hpp"
 #include "bolus/scene/builtin_scenes.hpp"
 #include "bolus/scene/scene_schema.hpp"
 #include "bolus/sim/runner.hpp"
@@ -22,7 +23,7 @@
 namespace {
 
 int run_command(const std::string& scene, const std::string& resume, bolus::RunOptions options,
-                const std::vector<std::string>& overrides) {
+                const std::vector<std::string>& overrides, bool write_report) {
     bolus::RunResult result;
     if (!resume.empty()) {
         if (!scene.empty() || !overrides.empty())
@@ -43,6 +44,17 @@ int run_command(const std::string& scene, const std::string& resume, bolus::RunO
             result.steps, result.simulated_time, result.wall_seconds,
             result.particle_steps_per_second,
             (resume.empty() ? options.out_dir : std::filesystem::path(resume)).string());
+    // Every run ends with its report (plots, pictures, tables): DIR/report/index.html.
+    if (write_report) {
+        const std::filesystem::path run_dir =
+            resume.empty() ? options.out_dir : std::filesystem::path(resume);
+        try {
+            const auto index = bolus::write_report(run_dir, {});
+            if (!options.quiet) fmt::print(stderr, "report: {}\n", index.string());
+        } catch (const std::exception& e) {
+            fmt::print(stderr, "warning: no report for {}: {}\n", run_dir.string(), e.what());
+        }
+    }
     return 0;
 }
 
@@ -69,6 +81,8 @@ int main(int argc, char** argv) {
                     "Override a scene value: key=value, e.g. fluid[0].viscosity=0.01")
         ->take_all();
     run->add_flag("--quiet,-q", options.quiet, "No progress line");
+    bool no_report = false;
+    run->add_flag("--no-report", no_report, "Do not write DIR/report at the end");
     run->add_option("--resume", resume,
                     "Continue the run in this output folder from its last checkpoint");
 
@@ -146,6 +160,27 @@ int main(int argc, char** argv) {
                     "Print the variants and their overrides, run nothing");
     sweep->add_flag("--quiet,-q", sweep_options.quiet, "No progress lines");
 
+    std::string report_dir;
+    bolus::ReportOptions report_options;
+    bool report_no_images = false;
+    auto* report = app.add_subcommand(
+        "report", "HTML report of a run or sweep folder: plots, tables, snapshots (DIR/report)");
+    report
+        ->add_option("dir", report_dir,
+                     "Run folder (with probes.csv) or sweep folder (with sweep.json)")
+        ->required();
+    report
+        ->add_option("--times", report_options.snapshot_times,
+                     "Snapshot times, s: --times 0.2,0.4 (default: four evenly spaced, the last "
+                     "at the last frame)")
+        ->delimiter(',');
+    report
+        ->add_option("--fields", report_options.snapshot_fields,
+                     "Snapshot fields: --fields von_mises,damage (default: von_mises, "
+                     "plastic_strain, damage for solids; speed for fluids)")
+        ->delimiter(',');
+    report->add_flag("--no-images", report_no_images, "Plots and tables only, no snapshots");
+
     bolus::RenderCommandArgs render_args;
     double render_time = -1;
     auto* render = app.add_subcommand(
@@ -182,7 +217,7 @@ int main(int argc, char** argv) {
         bolus::set_thread_count(threads);
         if (*run) {
             if (end_time > 0) options.end_time = end_time;
-            return run_command(scene, resume, options, overrides);
+            return run_command(scene, resume, options, overrides, !no_report);
         }
         if (*list) {
             for (const auto& name : bolus::builtin_scene_names()) {
@@ -214,6 +249,11 @@ int main(int argc, char** argv) {
         if (*sweep) {
             if (sweep_end_time > 0) sweep_options.end_time = sweep_end_time;
             return bolus::run_sweep(sweep_options);  // 0 all ok, 3 some variant failed
+        }
+        if (*report) {
+            report_options.images = !report_no_images;
+            fmt::print("{}\n", bolus::write_report(report_dir, report_options).string());
+            return 0;
         }
         if (*render) {
             if (render_time >= 0) render_args.time = render_time;

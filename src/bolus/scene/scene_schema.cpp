@@ -795,6 +795,15 @@ Table build_scene_schema() {
                    .above(0)
                    .at_most(1)
                    .describe("The factor of eq. 13, dt = courant h / c."));
+    add(solid, s::number("min_density_ratio")
+                   .with_default(d.solid_min_density_ratio)
+                   .with_unit("1")
+                   .at_least(0)
+                   .below(1)
+                   .describe("Solid densities are kept at or above this fraction of their rest "
+                             "density: a particle squeezed out of the closing gap between two "
+                             "teeth would otherwise expand without bound (a bite's last "
+                             "moments at coarse resolution); 0 is off."));
     add(solid, s::boolean("wall_viscosity")
                    .with_default(d.wall_viscosity)
                    .describe("Include solid-wall pairs in the artificial viscosity sum, as the "
@@ -949,6 +958,7 @@ class Converter {
         c.solid_courant = sn.number("courant");
         c.gradient_correction = sn.boolean("gradient_correction");
         c.wall_viscosity = sn.boolean("wall_viscosity");
+        c.solid_min_density_ratio = sn.number("min_density_ratio");
         c.fragment_min_particles = static_cast<int>(sn.integer("fragment_min_particles"));
 
         std::map<std::string, std::string> material_at;  // name -> location

@@ -606,6 +606,7 @@ void Simulation::step() {
         state, dt, scene_.xsph > 0 ? std::span<const Vec3>(xsph_drift_) : std::span<const Vec3>());
     if (has_solids()) {
         correct_full_step<Mat3>(store_[f_.deviatoric_stress], store_[f_.stress_rate], dt);
+        keep_solid_density_floor(store_[f_.density]);
         update_plasticity_and_damage(dt);
         hold_clamped(store_[f_.velocity]);
     }
@@ -661,6 +662,16 @@ void Simulation::hold_clamped(std::span<Vec3> velocity) {
     const auto clamped = store_[f_.clamped];
     parallel_for(velocity.size(), [&](std::size_t i) {
         if (clamped[i]) velocity[i] = clamps_[clamped[i] - 1].velocity;
+    });
+}
+
+void Simulation::keep_solid_density_floor(std::span<double> density) {
+    const double ratio = scene_.solid_min_density_ratio;
+    if (ratio <= 0) return;
+    const auto material = store_[f_.material];
+    parallel_for(density.size(), [&](std::size_t i) {
+        const std::int32_t m = material[i];
+        if (m >= 0) density[i] = std::max(density[i], ratio * materials_[m].density);
     });
 }
 

@@ -136,6 +136,9 @@ class Simulation {
     double wall_sample_spacing() const { return scene_.spacing; }
     void build_walls();
     void add_wall_work(double t, double dt);
+    // Solid densities below solid_min_density_ratio rho0 are raised to it (a particle squeezed
+    // out of a closing gap between two teeth would otherwise expand without bound).
+    void keep_solid_density_floor(std::span<double> density);
     bool lists_need_rebuild() const;
     void rebuild_lists();
     // Rates at the given state (the walls must already be where that state's time puts them).
