@@ -25,6 +25,7 @@
 
 #include "bolus/core/error.hpp"
 #include "bolus/core/file_io.hpp"
+#include "bolus/report/report.hpp"
 #include "bolus/scene/scene_schema.hpp"
 #include "bolus/sim/runner.hpp"
 
@@ -531,6 +532,13 @@ int run_sweep(const SweepOptions& given) {
         std::count_if(variants.begin(), variants.end(), [](const VariantRun& v) { return !v.ok; });
     report(options, fmt::format("{} of {} variants ok -> {}", variants.size() - failed,
                                 variants.size(), options.out_dir.string()));
+    // The sweep's report: every variant's force and work overlaid, a table of key measures.
+    try {
+        const fs::path index = write_report(options.out_dir, {});
+        report(options, fmt::format("report: {}", index.string()));
+    } catch (const std::exception& e) {
+        report(options, fmt::format("warning: no report: {}", e.what()));
+    }
     return failed == 0 ? 0 : sweep_exit_some_failed;
 }
 
