@@ -144,12 +144,14 @@ TEST(Checkpoint, EmptyStoreRoundTrips) {
     EXPECT_EQ(loaded.store.size(), 0u);
 }
 
-TEST(Checkpoint, RefusesAStoreWithMoreParticles) {
+TEST(Checkpoint, ShrinksAStoreWithMoreParticles) {
+    // A run that removed particles (escaped chips) resumes into a freshly built, larger store.
     const fs::path dir = fresh_dir("larger");
-    save_checkpoint(dir / "ckp.bin", Scene::with_particles(3).store, test_state);
+    Scene saved = Scene::with_particles(3);
+    save_checkpoint(dir / "ckp.bin", saved.store, test_state);
     Scene bigger = Scene::with_particles(5);
-    expect_input_error_naming(dir / "ckp.bin", bigger.store, "already has 5");
-    EXPECT_EQ(bigger.store.size(), 5u);
+    load_checkpoint(dir / "ckp.bin", bigger.store);
+    EXPECT_EQ(bigger.store.size(), 3u);
 }
 
 TEST(Checkpoint, MissingFileIsAnInputError) {

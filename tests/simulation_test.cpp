@@ -7,6 +7,7 @@
 
 #include "bolus/core/error.hpp"
 #include "bolus/output/checkpoint.hpp"
+#include "bolus/scene/scene_schema.hpp"
 #include "bolus/sim/simulation.hpp"
 
 using namespace bolus;
@@ -129,4 +130,37 @@ TEST(Simulation, WallSamplesFollowTheirBody) {
     }
     EXPECT_GT(checked, 0u);
     EXPECT_GT(sim.neighbour_rebuilds(), 0u);
+}
+
+TEST(Simulation, SolidParticlesThatLeaveTheDomainAreRemovedNotAFailure) {
+    const char* text = R"(
+[scene]
+name = "escape"
+[simulation]
+spacing = 0.001
+gravity = [0, 0, 0]
+domain_min = [-0.01, -0.01, -0.01]
+domain_max = [0.01, 0.01, 0.01]
+[[material]]
+name = "gel"
+bulk_modulus = 1e5
+shear_modulus = 1e4
+[[solid]]
+name = "flying"
+material = "gel"
+initial_velocity = [1, 0, 0]
+region = { shape = "sphere", center = [0.0, 0, 0], radius = 0.003 }
+[[solid]]
+name = "staying"
+material = "gel"
+region = { shape = "sphere", center = [-0.006, 0, 0], radius = 0.002 }
+)";
+    Simulation sim(load_scene_text(text, "escape.toml", "."));
+    const std::size_t start = sim.particles().size();
+    std::size_t flying = 0;
+    for (const std::int32_t b : sim.particles()[sim.fields().body]) flying += b == 0;
+    while (sim.time() < 0.015) sim.step();
+    EXPECT_EQ(sim.removed_particles(), flying);
+    EXPECT_EQ(sim.particles().size(), start - flying);
+    for (const std::int32_t b : sim.particles()[sim.fields().body]) EXPECT_EQ(b, 1);
 }

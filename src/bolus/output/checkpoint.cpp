@@ -190,12 +190,13 @@ nlohmann::json load_checkpoint(const std::filesystem::path& path, ParticleStore&
     if (file_bytes > expected_bytes)
         fail(path,
              fmt::format("{} unexpected bytes after the last column", file_bytes - expected_bytes));
-    if (store.size() > count)
-        fail(path, fmt::format("holds {} particles but the store already has {} (a store can "
-                               "grow to a checkpoint, not shrink)",
-                               count, store.size()));
-
-    // Everything checks out: grow the store and read the columns in place.
+    // Everything checks out: size the store to the checkpoint (it shrinks when the run removed
+    // particles) and read the columns in place.
+    if (store.size() > count) {
+        std::vector<std::uint32_t> first(count);
+        for (std::size_t i = 0; i < count; ++i) first[i] = static_cast<std::uint32_t>(i);
+        store.select(first);
+    }
     if (store.size() < count) store.append(count - store.size());
     for (const auto& f : saved) {
         auto& field = store.fields()[f.store_index];

@@ -33,6 +33,20 @@ void ParticleStore::permute(std::span<const std::uint32_t> order) {
     }
 }
 
+void ParticleStore::select(std::span<const std::uint32_t> order) {
+    if (order.size() > size_) throw std::logic_error("ParticleStore::select: too many indices");
+    for (auto& field : fields_) {
+        std::visit(
+            [&](auto& column) {
+                std::decay_t<decltype(column)> kept(order.size());
+                for (std::size_t i = 0; i < order.size(); ++i) kept[i] = column[order[i]];
+                column.swap(kept);
+            },
+            field.data);
+    }
+    size_ = order.size();
+}
+
 std::size_t ParticleStore::bytes_per_particle() const {
     std::size_t bytes = 0;
     for (const auto& f : fields_)

@@ -81,6 +81,9 @@ class ParticleStore {
 
     // Reorders every field so that particle i takes the values of old particle order[i].
     void permute(std::span<const std::uint32_t> order);
+    // Keeps only the particles listed, in that order (each at most once): the store shrinks to
+    // order.size() (particles removed from a run: a solid's chip that left the domain).
+    void select(std::span<const std::uint32_t> order);
 
     const std::vector<Field>& fields() const { return fields_; }
     std::vector<Field>& fields() { return fields_; }

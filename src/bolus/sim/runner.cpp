@@ -63,8 +63,9 @@ std::vector<std::string> probe_columns(const Simulation& sim) {
         if (!body.solid())
             for (const char* q : {"speed_mean", "speed_max"}) c.push_back(body.name + "_" + q);
     if (sim.has_solids()) {
-        for (const char* q : {"elastic_energy", "momentum_x", "momentum_y", "momentum_z",
-                              "fragments", "largest_fragment_fraction", "dust_volume"})
+        for (const char* q :
+             {"elastic_energy", "momentum_x", "momentum_y", "momentum_z", "fragments",
+              "largest_fragment_fraction", "dust_volume", "removed_particles"})
             c.push_back(q);
         for (const auto& clamp : sim.clamps())
             for (const char* q : {"Fx", "Fy", "Fz"}) c.push_back(clamp.name + "_" + q);
@@ -110,7 +111,8 @@ std::vector<double> probe_row(Simulation& sim) {
         const Simulation::FragmentReport fr = sim.update_derived_fields();
         const Vec3 p = sim.momentum();
         row.insert(row.end(), {sim.elastic_energy(), p.x, p.y, p.z, static_cast<double>(fr.count),
-                               fr.largest_fraction, fr.dust_volume});
+                               fr.largest_fraction, fr.dust_volume,
+                               static_cast<double>(sim.removed_particles())});
         for (const auto& c : sim.clamps()) row.insert(row.end(), {c.force.x, c.force.y, c.force.z});
         const ParticleStore& st = sim.particles();
         const ParticleFields& f = sim.fields();
@@ -166,8 +168,8 @@ class Session {
         const nlohmann::json state = load_checkpoint(latest, sim_.particles());
         sim_.restore(state.at("simulation"));
         next_output_ = state.at("next_output").get<double>();
-        next_probe_ = state.contains("next_probe") ? state.at("next_probe").get<double>()
-                                                   : next_output_;
+        next_probe_ =
+            state.contains("next_probe") ? state.at("next_probe").get<double>() : next_output_;
         frame_ = state.at("frame").get<int>();
         // Frames and probe rows written after the checkpoint are written again.
         ProbeTable::truncate_after(dir_ / "probes.csv", sim_.time());

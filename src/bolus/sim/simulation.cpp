@@ -619,13 +619,14 @@ void Simulation::step() {
         parallel_for(n, [&](std::size_t i) { v[i] *= factor; });
     }
     walls_.move_vertices(time_);
+    if (has_solids()) remove_escaped_solids();
     compute_pressure(store_, f_, bodies_, materials_, store_[f_.density], store_[f_.pressure]);
     check_state();
     dt_ = next_time_step();
     if (dt_ < scene_.min_time_step) {
         const auto a = store_[f_.acceleration];
         std::size_t worst = 0;
-        for (std::size_t i = 1; i < n; ++i)
+        for (std::size_t i = 1; i < a.size(); ++i)
             if (norm2(a[i]) > norm2(a[worst])) worst = i;
         fail(worst,
              fmt::format("the time step collapsed to {:.3g} s (below simulation.min_time_step = "
@@ -663,6 +664,37 @@ void Simulation::hold_clamped(std::span<Vec3> velocity) {
     parallel_for(velocity.size(), [&](std::size_t i) {
         if (clamped[i]) velocity[i] = clamps_[clamped[i] - 1].velocity;
     });
+}
+
+void Simulation::remove_escaped_solids() {
+    const auto x = store_[f_.position];
+    const auto material = store_[f_.material];
+    const std::size_t n = x.size();
+    std::vector<std::uint32_t> kept;
+    bool any = false;
+    for (std::size_t i = 0; i < n && !any; ++i) {
+        if (material[i] < 0) continue;
+        for (int a = 0; a < 3; ++a)
+            if (!box_.periodic[a] &&
+                (x[i][a] < scene_.domain_min[a] || x[i][a] > scene_.domain_max[a]))
+                any = true;
+    }
+    if (!any) return;
+    kept.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        bool out = false;
+        if (material[i] >= 0)
+            for (int a = 0; a < 3; ++a)
+                out = out || (!box_.periodic[a] &&
+                              (x[i][a] < scene_.domain_min[a] || x[i][a] > scene_.domain_max[a]));
+        if (out)
+            ++removed_particles_;
+        else
+            kept.push_back(static_cast<std::uint32_t>(i));
+    }
+    store_.select(kept);
+    rebuild_requested_ = true;
+    rebuild_lists();  // the lists index the particles: rebuilt before anything reads them
 }
 
 void Simulation::keep_solid_density_floor(std::span<double> density) {

@@ -39,9 +39,9 @@ struct ParticleFields {
 // A body of particles (a fluid region or a solid); its index is the particle field `body`.
 struct ParticleBody {
     std::string name;
-    TaitParams eos;     // fluid
-    double viscosity;   // fluid
-    int material = -1;  // solid: the body's main material (inclusions may differ)
+    TaitParams eos;                  // fluid
+    double viscosity;                // fluid
+    int material = -1;               // solid: the body's main material (inclusions may differ)
     Vec3 initial_centroid{0, 0, 0};  // of its particles at t = 0
     bool solid() const { return material >= 0; }
 };
@@ -100,6 +100,9 @@ class Simulation {
     // -F_reaction . v(work point) dt (midpoint rule, at the evaluation of each step), for rigidly
     // moving bodies with a work point (WallConfig::work_point); 0 for the others.
     const std::vector<double>& wall_work() const { return wall_work_; }
+    // Solid particles that left the domain (chips a fracture threw off, particles squeezed out
+    // of a closing gap at high speed) are removed from the run, not a failure: how many so far.
+    std::size_t removed_particles() const { return removed_particles_; }
 
     double kinetic_energy() const;
     // Linear elastic energy of the solids, sum V (P^2 / 2K + S:S / 4G).
@@ -139,6 +142,7 @@ class Simulation {
     // Solid densities below solid_min_density_ratio rho0 are raised to it (a particle squeezed
     // out of a closing gap between two teeth would otherwise expand without bound).
     void keep_solid_density_floor(std::span<double> density);
+    void remove_escaped_solids();
     bool lists_need_rebuild() const;
     void rebuild_lists();
     // Rates at the given state (the walls must already be where that state's time puts them).
@@ -157,6 +161,7 @@ class Simulation {
     FlawTable flaws_;
     std::vector<Clamp> clamps_;
     std::vector<double> wall_work_;
+    std::size_t removed_particles_ = 0;
     Walls walls_;
 
     double h_ = 0, sound_speed_ = 0, support_ = 0, skin_ = 0;
