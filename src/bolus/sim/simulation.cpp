@@ -692,6 +692,23 @@ void Simulation::remove_escaped_solids() {
         else
             kept.push_back(static_cast<std::uint32_t>(i));
     }
+    // A few escaped particles are chips or a squeezed-out layer; many at once are a blow-up,
+    // and removing them would hide it.
+    const std::size_t escaped = n - kept.size();
+    std::size_t solids = 0;
+    for (std::size_t i = 0; i < n; ++i) solids += material[i] >= 0;
+    if (escaped > std::max<std::size_t>(50, solids / 20)) {
+        std::size_t first = 0;
+        while (first < n && std::binary_search(kept.begin(), kept.end(),
+                                               static_cast<std::uint32_t>(first)))
+            ++first;
+        fail(first,
+             fmt::format("{} solid particles left the domain in one step (of {}): at ({:.4g}, "
+                         "{:.4g}, {:.4g}) m",
+                         escaped, solids, x[first].x, x[first].y, x[first].z),
+             "a blow-up, often two walls closing to less than a particle spacing with food "
+             "between them (at a coarse resolution factor, the last moments of a bite)");
+    }
     store_.select(kept);
     rebuild_requested_ = true;
     rebuild_lists();  // the lists index the particles: rebuilt before anything reads them
