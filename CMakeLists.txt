@@ -56,9 +56,12 @@ if(BOLUS_BUILD_TESTS)
   target_link_libraries(bolus_tests PRIVATE bolus_core GTest::gtest GTest::gtest_main)
   target_compile_definitions(bolus_tests PRIVATE
     BOLUS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  # The default suite: everything but the validation cases (a few minutes on two cores).
+  # The default suite: everything but the validation cases (a few minutes on two cores). Two
+  # tests run at once (ctest -j2), each with all the cores: passive OpenMP waits keep the
+  # oversubscribed threads from spinning against each other.
   gtest_discover_tests(bolus_tests DISCOVERY_TIMEOUT 60
-    TEST_FILTER "-ValidationFluid.*:ValidationSolid.*" PROPERTIES TIMEOUT 600)
+    TEST_FILTER "-ValidationFluid.*:ValidationSolid.*"
+    PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
   # The validation cases at their quick size: minutes each, one at a time (each uses every
   # core), under the label `validation` (`ctest --preset validation`).
   gtest_discover_tests(bolus_tests DISCOVERY_TIMEOUT 60

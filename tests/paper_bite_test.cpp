@@ -1,0 +1,55 @@
+// The paper's jelly-bean bite (experiment 2) at a coarse resolution (resolution factor 4,
+// about 440 particles, dx = 0.96 mm): the occlusal force on the lower teeth rises from zero as the incisal
+// edges close on the bean, peaks and falls again as the bean flows plastically out of the
+// closing gap; the work done by the teeth only grows; the von Mises stress is capped at the
+// yield stress. The run stops at 0.76 s, before the incisal edges close to less than a
+// particle spacing (docs/paper-reproduction.md). About half a minute on two cores.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "bolus/scene/builtin_scenes.hpp"
+#include "bolus/sim/simulation.hpp"
+
+using namespace bolus;
+
+TEST(PaperBite, CoarseJellyBeanForceRisesPeaksAndFalls) {
+    SceneConfig scene = load_scene("jelly-bean-bite", {"simulation.resolution_factor=4"});
+    const double yield = scene.materials[0].yield_stress;
+    Simulation sim(scene);
+    const std::size_t lower = 1;  // walls: upper_teeth, lower_teeth, upper_gum, lower_gum
+    ASSERT_EQ(sim.walls().bodies()[lower].name, "lower_teeth");
+    std::vector<double> time, force, work;
+    double von_mises_max = 0;
+    double next = 0;
+    while (sim.time() < 0.76) {
+        sim.step();
+        if (sim.time() < next) continue;
+        next += 0.005;
+        time.push_back(sim.time());
+        force.push_back(-sim.wall_force()[lower].z);  // the bean pushes the lower teeth down
+        work.push_back(sim.wall_work()[lower]);
+        sim.update_derived_fields();
+        for (const double s : sim.particles()[sim.fields().von_mises])
+            von_mises_max = std::max(von_mises_max, s);
+    }
+    const auto peak = std::max_element(force.begin(), force.end());
+    const std::size_t at = static_cast<std::size_t>(peak - force.begin());
+    // Rises from nothing: no force in the first tenth of the bite.
+    for (std::size_t k = 0; k < time.size() && time[k] < 0.08; ++k) EXPECT_LT(force[k], 0.05);
+    // A peak of a few tenths of a newton in the second half of the bite ...
+    EXPECT_GT(*peak, 0.2);
+    EXPECT_LT(*peak, 5.0);
+    EXPECT_GT(time[at], 0.4);
+    // ... and a fall towards zero by the end, as the bean flows out of the closing gap.
+    EXPECT_LT(force.back(), 0.3 * *peak);
+    // The teeth only do work on the bean, most of it after the contact starts.
+    for (std::size_t k = 1; k < work.size(); ++k) EXPECT_GE(work[k], work[k - 1] - 1e-9);
+    EXPECT_GT(work.back(), 0.5e-3);
+    // Perfectly plastic: the von Mises stress never exceeds the yield stress (to round-off).
+    EXPECT_LE(von_mises_max, yield * (1 + 1e-9));
+    EXPECT_GT(von_mises_max, 0.99 * yield);
+    EXPECT_EQ(sim.removed_particles(), 0u);
+}
