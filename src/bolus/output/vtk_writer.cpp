@@ -13,6 +13,7 @@
 
 #include "bolus/core/error.hpp"
 #include "bolus/core/file_io.hpp"
+#include "bolus/core/xml_text.hpp"
 #include "bolus/output/raw_bytes.hpp"
 
 namespace bolus {
@@ -26,54 +27,6 @@ struct AppendedArray {
     std::uint64_t bytes = 0;
     std::function<void(std::ostream&)> write_bytes;
 };
-
-std::string xml_escape(std::string_view text) {
-    std::string out;
-    out.reserve(text.size());
-    for (char c : text) {
-        switch (c) {
-            case '&':
-                out += "&amp;";
-                break;
-            case '<':
-                out += "&lt;";
-                break;
-            case '>':
-                out += "&gt;";
-                break;
-            case '"':
-                out += "&quot;";
-                break;
-            case '\'':
-                out += "&apos;";
-                break;
-            default:
-                out += c;
-        }
-    }
-    return out;
-}
-
-std::string xml_unescape(std::string_view text) {
-    static constexpr std::pair<std::string_view, char> entities[] = {
-        {"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&apos;", '\''}};
-    std::string out;
-    for (std::size_t i = 0; i < text.size();) {
-        bool replaced = false;
-        if (text[i] == '&') {
-            for (const auto& [entity, c] : entities) {
-                if (text.substr(i, entity.size()) == entity) {
-                    out += c;
-                    i += entity.size();
-                    replaced = true;
-                    break;
-                }
-            }
-        }
-        if (!replaced) out += text[i++];
-    }
-    return out;
-}
 
 // An array whose bytes are a span the caller keeps alive until the file is written.
 template <class Element>

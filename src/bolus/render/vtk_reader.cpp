@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "bolus/core/error.hpp"
+#include "bolus/core/xml_text.hpp"
 
 namespace bolus {
 namespace {
@@ -25,27 +26,6 @@ struct Tag {
     Attributes attributes;
     std::string section;
 };
-
-std::string xml_unescape(std::string_view text) {
-    static constexpr std::pair<std::string_view, char> entities[] = {
-        {"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&apos;", '\''}};
-    std::string out;
-    for (std::size_t i = 0; i < text.size();) {
-        bool replaced = false;
-        if (text[i] == '&') {
-            for (const auto& [entity, c] : entities) {
-                if (text.substr(i, entity.size()) == entity) {
-                    out += c;
-                    i += entity.size();
-                    replaced = true;
-                    break;
-                }
-            }
-        }
-        if (!replaced) out += text[i++];
-    }
-    return out;
-}
 
 const std::string* attribute(const Tag& tag, std::string_view key) {
     for (const auto& [k, v] : tag.attributes)

@@ -18,6 +18,7 @@
 
 #include "bolus/core/error.hpp"
 #include "bolus/core/file_io.hpp"
+#include "bolus/core/xml_text.hpp"
 #include "bolus/output/vtk_writer.hpp"
 #include "bolus/render/render_views.hpp"
 #include "bolus/render/vtk_reader.hpp"
@@ -336,29 +337,6 @@ std::vector<Snapshot> snapshot_times(const RunData& r, const ReportOptions& opti
 
 // ---- HTML ---------------------------------------------------------------------------------
 
-std::string html_escape(std::string_view s) {
-    std::string out;
-    for (char c : s) {
-        switch (c) {
-            case '&':
-                out += "&amp;";
-                break;
-            case '<':
-                out += "&lt;";
-                break;
-            case '>':
-                out += "&gt;";
-                break;
-            case '"':
-                out += "&quot;";
-                break;
-            default:
-                out += c;
-        }
-    }
-    return out;
-}
-
 std::string number(double v, int digits = 4) {
     if (!std::isfinite(v)) return "&ndash;";
     return fmt::format("{:.{}g}", v, digits);
@@ -408,18 +386,18 @@ std::string page_head(const std::string& title) {
     return fmt::format(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
         "<title>{}</title>\n<style>{}</style>\n</head>\n<body>\n",
-        html_escape(title), page_style);
+        xml_escape(title), page_style);
 }
 
 void add_header(Page& page, const std::string& kind, const std::string& scene,
                 const std::string& description, const fs::path& dir) {
-    page.add(fmt::format("<h1>{}: {}</h1>\n", html_escape(kind), html_escape(scene)));
+    page.add(fmt::format("<h1>{}: {}</h1>\n", xml_escape(kind), xml_escape(scene)));
     if (!description.empty())
-        page.add(fmt::format("<p class=\"description\">{}</p>\n", html_escape(description)));
+        page.add(fmt::format("<p class=\"description\">{}</p>\n", xml_escape(description)));
     page.add(fmt::format("<p class=\"meta\">{} &middot; made {} by bolus {}</p>\n",
-                         html_escape(fs::absolute(dir).lexically_normal().string()),
-                         html_escape(made_at()), BOLUS_VERSION));
-    page.add(fmt::format("<p class=\"note\">{}</p>\n", html_escape(geometry_note)));
+                         xml_escape(fs::absolute(dir).lexically_normal().string()),
+                         xml_escape(made_at()), BOLUS_VERSION));
+    page.add(fmt::format("<p class=\"note\">{}</p>\n", xml_escape(geometry_note)));
 }
 
 struct Figure {
@@ -432,7 +410,7 @@ void add_figures(Page& page, const std::vector<Figure>& figures) {
     for (const auto& f : figures)
         page.add(fmt::format(
             "<figure><img src=\"{0}\" alt=\"{1}\"><figcaption>{1}</figcaption></figure>\n",
-            html_escape(f.file), html_escape(f.caption)));
+            xml_escape(f.file), xml_escape(f.caption)));
     page.add("</div>\n");
 }
 
@@ -445,7 +423,7 @@ std::string key_measure_headers() {
 
 std::string key_measure_cells(const KeyMeasures& k) {
     return fmt::format("<td class=\"text\">{}</td>",
-                       k.wall.empty() ? "&ndash;" : html_escape(k.wall)) +
+                       k.wall.empty() ? "&ndash;" : xml_escape(k.wall)) +
            cell(k.vertical.value) + cell(k.vertical.time) + cell(k.magnitude.value) +
            cell(k.magnitude.time) + cell(k.work_mj) + cell(k.max_area_mm2);
 }
@@ -676,7 +654,7 @@ void add_snapshots(Page& page, const RunData& r, const std::vector<Snapshot>& sn
         ro.walls_hide_particles = false;
         const std::string name = inputs.front().field;
         page.add(fmt::format("<h3>{} (colour range {} to {})</h3>\n<div class=\"snaps\">\n",
-                             html_escape(name), number(range.low, 3), number(range.high, 3)));
+                             xml_escape(name), number(range.low, 3), number(range.high, 3)));
         for (std::size_t k = 0; k < inputs.size(); ++k) {
             const std::string stem = fmt::format("snapshot_{}_{:06d}", name, inputs[k].frame);
             const auto paths = render_views(inputs[k], ro, out, stem);
@@ -684,8 +662,8 @@ void add_snapshots(Page& page, const RunData& r, const std::vector<Snapshot>& sn
                 page.add(fmt::format(
                     "<figure><img src=\"{}\" alt=\"{} {}\"><figcaption>{}, t = {} s ({})"
                     "</figcaption></figure>\n",
-                    html_escape(paths[v].filename().string()), html_escape(name),
-                    view_name(ro.views[v]), html_escape(name), number(inputs[k].time),
+                    xml_escape(paths[v].filename().string()), xml_escape(name),
+                    view_name(ro.views[v]), xml_escape(name), number(inputs[k].time),
                     view_name(ro.views[v])));
         }
         page.add("</div>\n");
@@ -704,9 +682,9 @@ void clear_old_images(const fs::path& out) {
 std::string json_text(const json& summary, const char* key) {
     if (!summary.is_object() || !summary.contains(key)) return "&ndash;";
     const json& v = summary[key];
-    if (v.is_string()) return html_escape(v.get<std::string>());
+    if (v.is_string()) return xml_escape(v.get<std::string>());
     if (v.is_number()) return number(v.get<double>(), 6);
-    return html_escape(v.dump());
+    return xml_escape(v.dump());
 }
 
 void add_run_tables(Page& page, const RunData& r, const std::vector<Snapshot>& snaps) {
@@ -722,7 +700,7 @@ void add_run_tables(Page& page, const RunData& r, const std::vector<Snapshot>& s
             page.add(
                 fmt::format("<h3>{}{}</h3>\n<table>\n<tr><th>asked t, s</th><th>t, s</th>{}"
                             "</tr>\n",
-                            html_escape(g), g == r.food ? " (the food)" : "", stats_headers()));
+                            xml_escape(g), g == r.food ? " (the food)" : "", stats_headers()));
             const auto& time = *r.probes.find("time");
             for (const auto& s : snaps)
                 page.add(
@@ -754,7 +732,7 @@ void add_run_tables(Page& page, const RunData& r, const std::vector<Snapshot>& s
         r.summary["scene"].contains("overrides") && !r.summary["scene"]["overrides"].empty())
         page.add(
             fmt::format("<tr><th class=\"text\">overrides</th><td class=\"text\">{}</td></tr>\n",
-                        html_escape(r.summary["scene"]["overrides"].dump())));
+                        xml_escape(r.summary["scene"]["overrides"].dump())));
     page.add("</table>\n");
 }
 
@@ -873,9 +851,9 @@ fs::path write_sweep_report(const fs::path& dir, const ReportOptions& options) {
     for (const auto& v : variants) {
         std::string row = fmt::format(
             "<tr{}><td class=\"text\">{}</td><td class=\"text\">{}</td><td class=\"text\">{}</td>",
-            v.status == "ok" ? "" : " class=\"failed\"", html_escape(v.name), html_escape(v.status),
+            v.status == "ok" ? "" : " class=\"failed\"", xml_escape(v.name), xml_escape(v.status),
             v.overrides.empty() ? "(the scene as it is)"
-                                : html_escape(fmt::format("{}", fmt::join(v.overrides, "; "))));
+                                : xml_escape(fmt::format("{}", fmt::join(v.overrides, "; "))));
         if (v.run) {
             const KeyMeasures k = key_measures(*v.run);
             const std::size_t last = v.run->probes.rows() - 1;
@@ -887,7 +865,7 @@ fs::path write_sweep_report(const fs::path& dir, const ReportOptions& options) {
             row += "<td colspan=\"16\" class=\"text\">no probes</td>";
         }
         row += cell(v.wall_seconds) + "<td class=\"text\">" +
-               (v.error.empty() ? "" : "<pre>" + html_escape(v.error) + "</pre>") + "</td></tr>\n";
+               (v.error.empty() ? "" : "<pre>" + xml_escape(v.error) + "</pre>") + "</td></tr>\n";
         page.add(row);
     }
     page.add("</table>\n");
@@ -906,7 +884,7 @@ fs::path write_sweep_report(const fs::path& dir, const ReportOptions& options) {
             const auto& time = *v.run->probes.find("time");
             for (const auto& s : snapshot_times(*v.run, options, false))
                 page.add(fmt::format("<tr><td class=\"text\">{}</td><td class=\"text\">{}</td>",
-                                     html_escape(v.name), html_escape(v.run->food)) +
+                                     xml_escape(v.name), xml_escape(v.run->food)) +
                          cell(s.requested) + cell(time[s.row]) +
                          stats_cells(group_stats(v.run->probes, v.run->food, s.row),
                                      fragments_at(v.run->probes, s.row)) +
