@@ -22,39 +22,46 @@
 
 namespace {
 
+// Every run ends with its report (plots, pictures, tables): DIR/report/index.html, also when
+// the run broke down (the report then shows it up to the failure).
+void write_run_report(const std::filesystem::path& run_dir, bool quiet) {
+    try {
+        const auto index = bolus::write_report(run_dir, {});
+        if (!quiet) fmt::print(stderr, "report: {}\n", index.string());
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "warning: no report for {}: {}\n", run_dir.string(), e.what());
+    }
+}
+
 int run_command(const std::string& scene, const std::string& resume, bolus::RunOptions options,
                 const std::vector<std::string>& overrides, bool write_report) {
+    const std::filesystem::path run_dir =
+        resume.empty() ? options.out_dir : std::filesystem::path(resume);
     bolus::RunResult result;
-    if (!resume.empty()) {
-        if (!scene.empty() || !overrides.empty())
-            throw bolus::InputError(
-                "--resume continues a run as it was set up: give no scene and no --set");
-        result = bolus::resume_run(resume, options);
-    } else {
-        if (scene.empty())
-            throw bolus::InputError(
-                "bolus run: give a scene file or built-in name (see `bolus list`), or --resume "
-                "DIR");
-        result = bolus::run_scene(bolus::read_scene_source(scene, overrides), options);
+    try {
+        if (!resume.empty()) {
+            if (!scene.empty() || !overrides.empty())
+                throw bolus::InputError(
+                    "--resume continues a run as it was set up: give no scene and no --set");
+            result = bolus::resume_run(resume, options);
+        } else {
+            if (scene.empty())
+                throw bolus::InputError(
+                    "bolus run: give a scene file or built-in name (see `bolus list`), or "
+                    "--resume DIR");
+            result = bolus::run_scene(bolus::read_scene_source(scene, overrides), options);
+        }
+    } catch (const bolus::NumericalError&) {
+        if (write_report) write_run_report(run_dir, options.quiet);
+        throw;
     }
     if (!options.quiet)
         fmt::print(
             stderr,
             "done: {} steps, {:.4g} s simulated in {:.1f} s wall, {:.3g} particle-steps/s -> {}\n",
             result.steps, result.simulated_time, result.wall_seconds,
-            result.particle_steps_per_second,
-            (resume.empty() ? options.out_dir : std::filesystem::path(resume)).string());
-    // Every run ends with its report (plots, pictures, tables): DIR/report/index.html.
-    if (write_report) {
-        const std::filesystem::path run_dir =
-            resume.empty() ? options.out_dir : std::filesystem::path(resume);
-        try {
-            const auto index = bolus::write_report(run_dir, {});
-            if (!options.quiet) fmt::print(stderr, "report: {}\n", index.string());
-        } catch (const std::exception& e) {
-            fmt::print(stderr, "warning: no report for {}: {}\n", run_dir.string(), e.what());
-        }
-    }
+            result.particle_steps_per_second, run_dir.string());
+    if (write_report) write_run_report(run_dir, options.quiet);
     return 0;
 }
 
