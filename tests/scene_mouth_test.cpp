@@ -213,3 +213,53 @@ region = { shape = "food", food = "jelly-bean", offset = [0, 0.0, 0.05] }
     for (int i = 0; i < 3; ++i) sim.step();
     EXPECT_GT(sim.time(), 0);
 }
+
+TEST(MouthScene, TheJawFollowsKeyframesFromACsv) {
+    const auto dir = test_files::fresh_dir("jaw_keys");
+    {
+        std::ofstream csv(dir / "track.csv");
+        csv << "time,opening_deg,x_mm,y_mm,z_mm\n0,8,0,0,0\n0.5,4,0,1,0\n1,0,0,0,0\n";
+    }
+    const std::string text = R"(
+[scene]
+name = "tracked"
+[simulation]
+spacing = 0.001
+gravity = [0, 0, 0]
+domain_min = [-0.06, -0.11, -0.07]
+domain_max = [0.06, 0.04, 0.05]
+[mouth]
+parts = ["lower_teeth"]
+jaw = "keyframes"
+jaw_file = "track.csv"
+[[fluid]]
+name = "drop"
+region = { shape = "sphere", center = [0, 0.03, 0.03], radius = 0.002 }
+)";
+    Simulation sim(load_scene_text(text, (dir / "tracked.toml").string(), dir));
+    const WallBody& lower = *wall_named(sim, "lower_teeth");
+    ASSERT_TRUE(lower.moving());
+    const Mouth mouth = build_mouth(MouthParameters{});
+    const Vec3 tip = mouth.tooth("41").incisal_or_cusp_tip;
+    const Vec3 opened = lower.motion->pose(0).apply(tip);
+    const Vec3 expected = jaw_pose(mouth, 8).apply(tip);
+    EXPECT_LT(norm(opened - expected), 1e-9);
+    // Half way: opened by 4 degrees and moved 1 mm forward.
+    const Vec3 half = lower.motion->pose(0.5).apply(tip);
+    EXPECT_LT(norm(half - (jaw_pose(mouth, 4).apply(tip) + Vec3{0, 0.001, 0})), 1e-9);
+    EXPECT_LT(norm(lower.motion->pose(1.0).apply(tip) - tip), 1e-12);
+
+    // A table without a needed column is an error naming the file and the missing column.
+    {
+        std::ofstream csv(dir / "track.csv");
+        csv << "time,opening_deg\n0,8\n1,0\n";
+    }
+    try {
+        Simulation bad(load_scene_text(text, (dir / "tracked.toml").string(), dir));
+        FAIL() << "expected an InputError";
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("track.csv"), std::string::npos) << m;
+        EXPECT_NE(m.find("x_mm"), std::string::npos) << m;
+    }
+}
