@@ -30,6 +30,9 @@ TEST(SceneBuiltin, EveryBuiltinSceneLoadsAndIsLaptopSized) {
         const SceneConfig c = load_scene(name);
         EXPECT_EQ(c.name, name);
         EXPECT_EQ(c.source_file, "builtin:" + name);
+        // The paper's scenes (a mouth, foods, the paper's particle counts) have their own
+        // tests: scene_paper_test.cpp.
+        if (c.mouth.enabled) continue;
         EXPECT_FALSE(c.fluids.empty() && c.solids.empty());
         EXPECT_FALSE(c.walls.empty());
         double particles = 0;

@@ -658,17 +658,17 @@ Table build_scene_schema() {
                  .with_unit("s")
                  .above(0)
                  .describe("The simulated time at which the run stops."));
+    add(sim, s::number("output_interval")
+                 .with_default(d.output_interval)
+                 .with_unit("s")
+                 .above(0)
+                 .describe("The simulated time between output frames and probe rows."));
     add(sim, s::number("probe_interval")
                  .with_default(d.probe_interval)
                  .with_unit("s")
                  .at_least(0)
                  .describe("Simulated time between rows of probes.csv (forces, statistics); 0 "
                            "writes them with the frames only."));
-    add(sim, s::number("output_interval")
-                 .with_default(d.output_interval)
-                 .with_unit("s")
-                 .above(0)
-                 .describe("The simulated time between output frames and probe rows."));
     add(sim, s::number("spacing").with_default(d.spacing).with_unit("m").above(0).describe(
                  "The particle spacing dx of the initial lattice (times resolution_factor)."));
     add(sim, s::number("resolution_factor")
