@@ -1,6 +1,6 @@
 // The paper's jelly-bean bite (experiment 2) at a coarse resolution (resolution factor 4,
-// about 440 particles, dx = 0.96 mm): the occlusal force on the lower teeth rises from zero as the incisal
-// edges close on the bean, peaks and falls again as the bean flows plastically out of the
+// about 440 particles, dx = 0.96 mm): the occlusal force on the lower teeth rises from zero as the
+// incisal edges close on the bean, peaks and falls again as the bean flows plastically out of the
 // closing gap; the work done by the teeth only grows; the von Mises stress is capped at the
 // yield stress. The run stops at 0.76 s, before the incisal edges close to less than a
 // particle spacing (docs/paper-reproduction.md). About half a minute on two cores.

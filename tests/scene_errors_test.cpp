@@ -28,7 +28,9 @@ TEST(SceneErrors, UnknownKeySuggestsTheClosestAndListsValidKeys) {
     const std::string msg = error_of(head + "[simulation]\nend_tme = 2.0\n");
     EXPECT_NE(msg.find("test.toml:4:1: simulation.end_tme: unknown key"), std::string::npos) << msg;
     EXPECT_NE(msg.find("did you mean `end_time`?"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("valid keys: end_time, output_interval, probe_interval, spacing"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("valid keys: end_time, output_interval, probe_interval, spacing"),
+              std::string::npos)
+        << msg;
 }
 
 TEST(SceneErrors, UnknownKeyInANestedInlineTable) {

@@ -699,8 +699,8 @@ void Simulation::remove_escaped_solids() {
     for (std::size_t i = 0; i < n; ++i) solids += material[i] >= 0;
     if (escaped > std::max<std::size_t>(50, solids / 20)) {
         std::size_t first = 0;
-        while (first < n && std::binary_search(kept.begin(), kept.end(),
-                                               static_cast<std::uint32_t>(first)))
+        while (first < n &&
+               std::binary_search(kept.begin(), kept.end(), static_cast<std::uint32_t>(first)))
             ++first;
         fail(first,
              fmt::format("{} solid particles left the domain in one step (of {}): at ({:.4g}, "
