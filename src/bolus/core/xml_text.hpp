@@ -1,9 +1,15 @@
 // Escaping text for XML attributes and HTML (the five predefined entities), and back.
 #pragma once
 
+#include <cctype>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "bolus/core/error.hpp"
 
 namespace bolus {
 
@@ -53,6 +59,30 @@ inline std::string xml_unescape(std::string_view text) {
         if (!replaced) out += text[i++];
     }
     return out;
+}
+
+// Parses (InputError naming `where` for a malformed one) the attributes of one tag's body
+// (`key="value" key="value"`).
+inline std::vector<std::pair<std::string, std::string>> xml_attributes(std::string_view body,
+                                                                       const std::string& where) {
+    std::vector<std::pair<std::string, std::string>> attributes;
+    std::size_t i = 0;
+    auto skip_space = [&] {
+        while (i < body.size() && std::isspace(static_cast<unsigned char>(body[i]))) ++i;
+    };
+    for (skip_space(); i < body.size(); skip_space()) {
+        const std::size_t eq = body.find('=', i);
+        if (eq == std::string_view::npos || eq + 1 >= body.size() || body[eq + 1] != '"')
+            throw InputError(fmt::format("{}: malformed attribute in '{}'", where, body));
+        const std::size_t close = body.find('"', eq + 2);
+        if (close == std::string_view::npos)
+            throw InputError(fmt::format("{}: unterminated attribute in '{}'", where, body));
+        std::string key(body.substr(i, eq - i));
+        while (!key.empty() && std::isspace(static_cast<unsigned char>(key.back()))) key.pop_back();
+        attributes.emplace_back(std::move(key), xml_unescape(body.substr(eq + 2, close - eq - 2)));
+        i = close + 1;
+    }
+    return attributes;
 }
 
 }  // namespace bolus

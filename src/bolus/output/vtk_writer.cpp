@@ -232,29 +232,6 @@ void PvdCollection::truncate_after(double time) {
 
 namespace {
 
-// Parses the attributes of one tag's body (`key="value" key="value"`).
-std::vector<std::pair<std::string, std::string>> parse_attributes(std::string_view body,
-                                                                  const std::string& where) {
-    std::vector<std::pair<std::string, std::string>> attributes;
-    std::size_t i = 0;
-    auto skip_space = [&] {
-        while (i < body.size() && std::isspace(static_cast<unsigned char>(body[i]))) ++i;
-    };
-    for (skip_space(); i < body.size(); skip_space()) {
-        const std::size_t eq = body.find('=', i);
-        if (eq == std::string_view::npos || eq + 1 >= body.size() || body[eq + 1] != '"')
-            throw InputError(fmt::format("{}: malformed attribute in '{}'", where, body));
-        const std::size_t close = body.find('"', eq + 2);
-        if (close == std::string_view::npos)
-            throw InputError(fmt::format("{}: unterminated attribute in '{}'", where, body));
-        std::string key(body.substr(i, eq - i));
-        while (!key.empty() && std::isspace(static_cast<unsigned char>(key.back()))) key.pop_back();
-        attributes.emplace_back(std::move(key), xml_unescape(body.substr(eq + 2, close - eq - 2)));
-        i = close + 1;
-    }
-    return attributes;
-}
-
 template <class Number>
 Number parse_number(const std::string& text, const std::string& where) {
     Number value{};
@@ -286,7 +263,7 @@ PvdCollection PvdCollection::load(const std::filesystem::path& pvd_file) {
         if (!body.empty() && body.back() == '/') body.remove_suffix(1);
         Entry entry;
         bool has_time = false, has_file = false;
-        for (auto& [key, value] : parse_attributes(body, where)) {
+        for (auto& [key, value] : xml_attributes(body, where)) {
             if (key == "timestep") {
                 entry.time = parse_number<double>(value, where);
                 has_time = true;

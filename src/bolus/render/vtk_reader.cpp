@@ -253,7 +253,7 @@ class VtkFile {
             Tag tag;
             tag.name = std::string(body.substr(0, name_end));
             tag.section = section;
-            tag.attributes = parse_attributes(body.substr(name_end));
+            tag.attributes = xml_attributes(body.substr(name_end), where_);
             const bool is_section =
                 std::find(std::begin(sections), std::end(sections), tag.name) != std::end(sections);
             if (is_section && !self_closing) section = tag.name;
@@ -261,29 +261,6 @@ class VtkFile {
                 section.clear();
             tags_.push_back(std::move(tag));
         }
-    }
-
-    Attributes parse_attributes(std::string_view body) const {
-        Attributes attributes;
-        std::size_t i = 0;
-        auto skip_space = [&] {
-            while (i < body.size() && std::isspace(static_cast<unsigned char>(body[i]))) ++i;
-        };
-        for (skip_space(); i < body.size(); skip_space()) {
-            const std::size_t eq = body.find('=', i);
-            if (eq == std::string_view::npos || eq + 1 >= body.size() || body[eq + 1] != '"')
-                throw InputError(fmt::format("{}: malformed attribute in '{}'", where_, body));
-            const std::size_t close = body.find('"', eq + 2);
-            if (close == std::string_view::npos)
-                throw InputError(fmt::format("{}: unterminated attribute in '{}'", where_, body));
-            std::string key(body.substr(i, eq - i));
-            while (!key.empty() && std::isspace(static_cast<unsigned char>(key.back())))
-                key.pop_back();
-            attributes.emplace_back(std::move(key),
-                                    xml_unescape(body.substr(eq + 2, close - eq - 2)));
-            i = close + 1;
-        }
-        return attributes;
     }
 
     std::string where_;
