@@ -187,7 +187,6 @@ rate = -100
     ASSERT_TRUE(scene.walls[0].skin.enabled());
     Simulation sim(scene);
     ASSERT_TRUE(sim.walls().bodies()[0].moving());
-    const Vec3 tip_before = sim.walls().bodies()[0].vertices[0];
     for (int i = 0; i < 20; ++i) sim.step();
     // Every vertex at the far end moved; the root's (almost all weight on the fixed root bone)
     // barely.
@@ -200,7 +199,6 @@ rate = -100
     }
     EXPECT_GT(moved_far, 0);
     EXPECT_LT(moved_root, 0.02 * moved_far);
-    (void)tip_before;
 }
 
 TEST(Skinning, SceneSkinWithoutJointsIsAnError) {
