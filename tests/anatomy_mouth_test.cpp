@@ -1,5 +1,5 @@
-// The procedural mouth: closed outward parts, FDI teeth, arch widths, occlusion (incisors edge
-// to edge, molars cusp to cusp without interpenetration), a rest pose where nothing touches but
+// The procedural mouth: closed outward parts, FDI teeth, arch widths, occlusion (incisors with
+// overjet and overbite, molars cusp to cusp without interpenetration), a rest pose where nothing touches but
 // the teeth and their gums, food placement, parameter validation. Coarse cells keep it quick.
 #include <gtest/gtest.h>
 
@@ -142,14 +142,20 @@ TEST(AnatomyMouth, AtRestOnlyTeethAndTheirGumsOverlap) {
         }
 }
 
-TEST(AnatomyMouth, ClosedIncisorsMeetEdgeToEdge) {
+TEST(AnatomyMouth, ClosedIncisorsOverlapLikeScissorBlades) {
     const Mouth& m = coarse_mouth();
     for (const auto& [up, low] : {std::pair{"11", "41"}, std::pair{"21", "31"}}) {
-        const TriangleMesh& a = m.tooth(up).mesh;
-        const TriangleMesh& b = m.tooth(low).mesh;
-        EXPECT_LE(min_distance(a, b), 0.3 * mm) << up << "-" << low;
-        EXPECT_FALSE(meshes_intersect(a, b)) << up << "-" << low;
+        const Tooth& a = m.tooth(up);
+        const Tooth& b = m.tooth(low);
+        // Behind by the overjet and above by most of the overbite, yet clear of the upper crown.
+        EXPECT_NEAR(a.incisal_or_cusp_tip.y - b.incisal_or_cusp_tip.y, m.params.overjet, 0.7 * mm)
+            << up << "-" << low;
+        EXPECT_GT(b.incisal_or_cusp_tip.z, 0.6 * m.params.overbite) << low;
+        EXPECT_LE(b.incisal_or_cusp_tip.z, m.params.overbite) << low;
+        EXPECT_LE(min_distance(a.mesh, b.mesh), 0.3 * mm) << up << "-" << low;
+        EXPECT_FALSE(meshes_intersect(a.mesh, b.mesh)) << up << "-" << low;
     }
+    EXPECT_NEAR(m.lower_incisal_point.z, m.tooth("41").incisal_or_cusp_tip.z, 1e-12);
 }
 
 TEST(AnatomyMouth, ClosedMolarsTouchWithoutInterpenetrating) {
@@ -177,14 +183,14 @@ TEST(AnatomyMouth, TongueKeepsClearOfTheTeethAtRest) {
 TEST(AnatomyMouth, JawHingesAtTheCondyles) {
     const Mouth& m = coarse_mouth();
     EXPECT_NEAR(m.hinge_axis().x, 1, 1e-12);
-    const Vec3 lower_incisal{0, 0, -m.params.occlusal_gap};
+    const Vec3 lower_incisal = m.lower_incisal_point;
     EXPECT_NEAR(norm(m.condyle_right - lower_incisal), 100 * mm, 1e-9);
     EXPECT_NEAR(norm(m.condyle_left - lower_incisal), 100 * mm, 1e-9);
     EXPECT_NEAR(norm(m.condyle_right - m.condyle_left), 100 * mm, 1e-9);
     EXPECT_GT(m.condyle_right.z, 20 * mm);
     EXPECT_LT(m.condyle_right.z, 30 * mm);
     const Vec3 opened = jaw_pose(m, 8).apply(lower_incisal);
-    EXPECT_LT(opened.z, -10 * mm);  // about 12 mm down and a little back
+    EXPECT_LT(opened.z, -8 * mm);  // 12 mm down and back, from 2 mm above the upper edges
     EXPECT_LT(opened.y, 0);
     EXPECT_TRUE(moves_with_jaw(Part::tongue));
     EXPECT_FALSE(moves_with_jaw(Part::palate));
@@ -206,9 +212,18 @@ TEST(AnatomyMouth, PlacedFoodRestsOnTheLowerToothAndTouchesNothing) {
         EXPECT_GE(d, clearance - 0.05 * mm) << food_site_name(site);
         for (const Body& b : bodies(m, gape))
             EXPECT_FALSE(meshes_intersect(placed, b.mesh)) << food_site_name(site) << " " << b.name;
-        // The offset is added as it is.
-        const Vec3 shifted = place_food(food, m, site, gape, Vec3{0, 10 * mm, 0}, clearance);
-        EXPECT_NEAR(norm(shifted - t - Vec3{0, 10 * mm, 0}), 0, 1e-12);
+        // A horizontal offset moves the food before it is lowered: it still rests on the teeth.
+        const Vec3 shifted = place_food(food, m, site, gape, Vec3{0, 2 * mm, 0}, clearance);
+        EXPECT_NEAR(shifted.x - t.x, 0, 1e-12);
+        EXPECT_NEAR(shifted.y - t.y, 2 * mm, 1e-12);
+        TriangleMesh moved = food;
+        transform(moved, 1, shifted);
+        EXPECT_NEAR(min_distance(moved, posed(merged(m, Part::lower_teeth), jaw)), clearance,
+                    0.1 * mm)
+            << food_site_name(site);
+        // The vertical part is added after the drop.
+        const Vec3 raised = place_food(food, m, site, gape, Vec3{0, 2 * mm, 1 * mm}, clearance);
+        EXPECT_NEAR(norm(raised - shifted - Vec3{0, 0, 1 * mm}), 0, 1e-12);
     }
 }
 

@@ -51,6 +51,19 @@ TEST(MouthMotions, ChewingStartsOpenAndMeetsAtHalfPeriods) {
     }
 }
 
+TEST(MouthMotions, ChewingWithAStopGapClosesThatFarShort) {
+    ChewingCycle cycle;
+    cycle.stop_gap = 1e-3;
+    const RigidMotion chew(chewing_motion(cycle));
+    const Vec3 molar{0.02, -0.03, 0};
+    EXPECT_NEAR((chew.pose(0).apply(molar) - molar).z, -9e-3, 1e-15);
+    for (double t : {0.5, 1.5}) {
+        const Vec3 d = chew.pose(t).apply(molar) - molar;
+        EXPECT_NEAR(d.z, -1e-3, 1e-15) << t;
+        EXPECT_NEAR(d.x, 0, 1e-15) << t;
+    }
+}
+
 TEST(MouthMotions, TongueStirHoldsTheRestPoseUntilItStarts) {
     const auto angles = tongue_stir_angles(0.3, 1.2);
     ASSERT_EQ(angles.size(), 4u);

@@ -53,7 +53,7 @@ std::string anatomy_table(const Mouth& m) {
                     m.condyle_right.x * to_mm, m.condyle_right.y * to_mm, m.condyle_right.z * to_mm,
                     m.condyle_left.x * to_mm, m.condyle_left.y * to_mm, m.condyle_left.z * to_mm,
                     m.params.bonwill_side * to_mm, m.params.balkwill_angle_deg));
-    const Vec3 lower_incisal{0, 0, -m.params.occlusal_gap};
+    const Vec3 lower_incisal = m.lower_incisal_point;
     const Vec3 opened = jaw_pose(m, m.params.gape_deg).apply(lower_incisal);
     line(fmt::format("  gape {:.1f} deg: lower incisal point moves {:.2f} (to y {:.2f}, z {:.2f})",
                      m.params.gape_deg, norm(opened - lower_incisal) * to_mm, opened.y * to_mm,

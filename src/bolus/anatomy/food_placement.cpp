@@ -47,6 +47,8 @@ Vec3 place_food(const TriangleMesh& food, const Mouth& mouth, FoodSite site, dou
     Vec3 target = lower_centre;
     if (site == FoodSite::right_central_incisors)
         target.x = 0.5 * (upper.occlusal_centre.x + lower_centre.x);
+    target.x += offset.x;
+    target.y += offset.y;
 
     const Box fb = bounding_box(food);
     const Vec3 fc = box_center(fb);
@@ -73,7 +75,7 @@ Vec3 place_food(const TriangleMesh& food, const Mouth& mouth, FoodSite site, dou
                 "deg)",
                 lower.name, food_site_name(site), opening_deg));
     }
-    return t + offset;
+    return t + Vec3{0, 0, offset.z};
 }
 
 }  // namespace bolus

@@ -3,9 +3,10 @@
 // 10 mm forward or back).
 //
 // place_food opens the jaw by opening_deg (jaw_pose), centres the food's bounding box over the
-// site in plan view and lowers it along -z until it is `clearance` above the opened lower
-// dentition, measured with min_distance against every lower tooth (so it never rests inside a
-// neighbour), then adds `offset`. The drop is a distance-bounded descent (each step lowers the
+// site in plan view, moves it by the horizontal part of `offset` (x, y), lowers it along -z until
+// it is `clearance` above the opened lower dentition, measured with min_distance against every
+// lower tooth (so a food moved along the arch rests on whichever teeth are under it, and never
+// inside a neighbour), then adds the vertical part of `offset` (z). The drop is a distance-bounded descent (each step lowers the
 // food by the current distance less the clearance, which can never make it penetrate; it
 // converges like sphere tracing).
 //   right_central_incisors: x midway between the crown centres of 11 and the opened 41, y that

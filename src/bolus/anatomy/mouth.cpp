@@ -27,23 +27,24 @@ double max_abs_x(const TriangleMesh& mesh) {
     return x;
 }
 
-// Raises each lower premolar and molar on its own until it is `gap` from the upper teeth: the
-// crowns are built with their cusp tips on the lower occlusal plane, where they would touch the
-// upper cusps only where the tips happen to coincide; raised, the lower buccal cusps sit in the
-// upper fossae and marginal ridges (interdigitation). The rise is a distance-bounded ascent (it
-// cannot make them interpenetrate), at most 3 mm, for the lower arch only (its vertical
-// interproximal planes keep the neighbours apart).
-void settle_lower_posterior_teeth(Mouth& mouth, double gap) {
+// Raises each lower tooth on its own, by a distance-bounded ascent (a step is never longer than
+// the clearance left, so no rise makes two crowns interpenetrate), until it is `gap` from the
+// upper teeth or has risen `limit`. Posterior crowns are built with their cusp tips on the lower
+// occlusal plane, where they would touch the upper cusps only where the tips happen to coincide;
+// raised, the lower buccal cusps sit in the upper fossae and marginal ridges (interdigitation).
+// Anterior crowns, moved back by the overjet, rise behind the upper incisors (the overbite).
+// The lower arch's vertical interproximal planes keep neighbours apart.
+void raise_lower_teeth(Mouth& mouth, bool anterior, double gap, double limit) {
     const TriangleMesh upper = merged(mouth, Part::upper_teeth);
     const TriangleTree upper_tree(upper);
     for (Tooth& t : mouth.teeth) {
-        if (t.upper || t.name[1] < '4') continue;
+        if (t.upper || (t.name[1] < '4') != anterior) continue;
         const TriangleTree tooth_tree(t.mesh);
         Vec3 rise{0, 0, 0};
-        for (int i = 0; i < 200; ++i) {
+        for (int i = 0; i < 200 && rise.z < limit; ++i) {
             const double step = shifted_distance(tooth_tree, rise, upper_tree, 1.0) - gap;
-            if (std::abs(step) < 1e-8 || rise.z + step > 3 * mm) break;
-            rise.z += step;
+            if (std::abs(step) < 1e-8 || (!anterior && rise.z + step > limit)) break;
+            rise.z = std::min(rise.z + step, limit);
         }
         transform(t.mesh, 1, rise);
         t.occlusal_centre += rise;
@@ -79,7 +80,6 @@ Mouth build_mouth(const MouthParameters& params) {
         for (int type = 0; type < per_side; ++type)
             mouth.teeth.push_back(make_tooth(arch.slot(type, right), is_upper, right, params));
     }
-    settle_lower_posterior_teeth(mouth, params.occlusal_gap);
     mouth.upper_gum = make_gum(upper, true, params);
     mouth.lower_gum = make_gum(lower, false, params);
     mouth.palate = make_palate(upper, params);
@@ -87,6 +87,22 @@ Mouth build_mouth(const MouthParameters& params) {
     TongueModel tongue = make_tongue(lower, params);
     mouth.tongue = std::move(tongue.mesh);
     mouth.tongue_joints = tongue.joints;
+
+    // The mandible back by the overjet, then the lower teeth into occlusion.
+    const Vec3 back_by_overjet{0, -params.overjet, 0};
+    for (Tooth& t : mouth.teeth)
+        if (!t.upper) {
+            transform(t.mesh, 1, back_by_overjet);
+            t.occlusal_centre += back_by_overjet;
+            t.incisal_or_cusp_tip += back_by_overjet;
+        }
+    for (TriangleMesh* m : {&mouth.lower_gum, &mouth.floor, &mouth.tongue})
+        transform(*m, 1, back_by_overjet);
+    for (Vec3& j : mouth.tongue_joints) j += back_by_overjet;
+    raise_lower_teeth(mouth, true, params.occlusal_gap, params.overbite);
+    raise_lower_teeth(mouth, false, params.occlusal_gap, 3 * mm);
+    mouth.lower_incisal_point = {0, mouth.tooth("41").incisal_or_cusp_tip.y,
+                                 mouth.tooth("41").incisal_or_cusp_tip.z};
 
     // Cheeks: vertical walls cheek_spacing outside everything buccal, from the canines back.
     double buccal = std::max(max_abs_x(mouth.upper_gum), max_abs_x(mouth.lower_gum));
@@ -103,7 +119,7 @@ Mouth build_mouth(const MouthParameters& params) {
     // angle above the occlusal plane.
     const double altitude = params.bonwill_side * std::sqrt(3.0) / 2;
     const double tilt = params.balkwill_angle_deg * std::numbers::pi / 180;
-    const Vec3 lower_incisal{0, 0, -params.occlusal_gap};
+    const Vec3 lower_incisal = mouth.lower_incisal_point;
     const Vec3 back{0, -altitude * std::cos(tilt), altitude * std::sin(tilt)};
     mouth.condyle_right = lower_incisal + back + Vec3{0.5 * params.bonwill_side, 0, 0};
     mouth.condyle_left = lower_incisal + back - Vec3{0.5 * params.bonwill_side, 0, 0};

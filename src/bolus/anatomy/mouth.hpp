@@ -5,9 +5,11 @@
 // upper incisal point (mesial contact of 11 and 21 at their incisal edges). The occlusal plane is
 // z = 0 (flat: no curve of Spee or Wilson). Every part is built in the closed position: the
 // upper crowns lie in z >= 0 with their incisal edges and cusp tips on z = 0, the lower crowns in
-// z <= -occlusal_gap with theirs on that plane, so the incisors meet edge to edge (the incision
-// position) occlusal_gap apart; then each lower premolar and molar is raised on its own until it
-// is occlusal_gap from the upper teeth (its cusps into the upper fossae), never interpenetrating.
+// z <= -occlusal_gap with theirs on that plane; the whole mandible (lower teeth, gum, floor and
+// tongue) then moves back by the overjet, each lower incisor and canine rises on its own up to the
+// overbite, behind the upper incisors (they close like scissor blades, not edge to edge), and each
+// lower premolar and molar rises until it is occlusal_gap from the upper teeth (its cusps into the
+// upper fossae). No rise makes two crowns interpenetrate.
 // The upper jaw is fixed; the mandible (lower teeth, lower gum, floor and tongue: the floor of
 // the mouth hangs from the mandible and the tongue rests on it) rotates about the hinge axis
 // through the two condyles (jaw_pose).
@@ -75,6 +77,9 @@ struct MouthParameters {
     double root_stump = 3.0e-3;         // crown continued past the cervical line into the gum
     double interproximal_gap = 0.1e-3;  // between neighbouring crowns at their contacts
     double occlusal_gap = 0.15e-3;      // between upper and lower occlusal planes, closed
+    double overjet = 2.5e-3;   // lower incisal edges behind the upper ones, closed (horizontal)
+    double overbite = 2.5e-3;  // and above them (vertical), at most: the rise stops occlusal_gap
+                               // from the upper teeth
     double gum_height = 12.0e-3;        // gum margin to the base of the gum solid
     double gum_cover = 1.0e-3;          // how much of each crown's cervical end the gum covers
     double gum_thickness = 1.5e-3;      // gum beyond the crowns' buccal and lingual faces
@@ -125,6 +130,7 @@ struct Mouth {
     TriangleMesh upper_gum, lower_gum, palate, cheek_right, cheek_left, floor, tongue;
     std::array<Vec3, 4> tongue_joints;  // midline skeleton, back to tip
     Vec3 condyle_right, condyle_left;
+    Vec3 lower_incisal_point;  // midline, on the lower central incisors' edges, closed
     MouthParameters params;
 
     Vec3 hinge_axis_point() const { return 0.5 * (condyle_right + condyle_left); }

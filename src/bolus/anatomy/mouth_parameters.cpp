@@ -20,6 +20,9 @@
 //    Bergstrom, radiographically, mean 18, range 12-24; reviewed by Christensen, "Balkwill's
 //    angle for complete dentures", J. Prosthet. Dent.). 18 degrees puts the condyles 26.8 mm
 //    above the occlusal plane and 82.4 mm behind the incisal point.
+//  * Overjet and overbite 2.5 mm each: the middle of the normal 2-3 mm ranges (Proffit, Fields &
+//    Sarver, "Contemporary Orthodontics", 4th ed. 2007, ch. 1: normal overjet and overbite
+//    2-3 mm), so the incisors pass each other like scissor blades at the end of a bite.
 //  * Palatal vault about 18-20 mm above the occlusal plane, gingiva 1-2 mm thick, gape 8 degrees
 //    (the paper's bite closes by 8 degrees; MODEL.md).
 #include <fmt/format.h>
@@ -74,6 +77,8 @@ std::vector<ParameterSpec> parameter_specs() {
     BOLUS_LENGTH(root_stump, 0.5, 10);
     BOLUS_LENGTH(interproximal_gap, 0.02, 1);
     BOLUS_LENGTH(occlusal_gap, 0.02, 2);
+    BOLUS_LENGTH(overjet, 0, 6);
+    BOLUS_LENGTH(overbite, 0, 6);
     BOLUS_LENGTH(gum_height, 4, 30);
     BOLUS_LENGTH(gum_cover, 0, 3);
     BOLUS_LENGTH(gum_thickness, 0.5, 5);

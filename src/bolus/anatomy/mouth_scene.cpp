@@ -151,7 +151,8 @@ SceneConfig expand_mouth(SceneConfig scene) {
             break;
         case MouthConfig::Jaw::chew:
             jaw = chewing_motion(ChewingCycle{mc.chew_vertical, mc.chew_anteroposterior,
-                                              mc.chew_mediolateral, mc.chew_period});
+                                              mc.chew_mediolateral, mc.chew_period,
+                                              mc.chew_stop_gap});
             jaw.pivot = hinge_point;
             jaw.axis = hinge_axis;
             break;

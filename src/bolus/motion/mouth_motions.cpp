@@ -36,6 +36,7 @@ MotionConfig chewing_motion(const ChewingCycle& c) {
     m.translation[0] = one_plus_cos(c.mediolateral, c.period);
     m.translation[1] = one_plus_cos(c.anteroposterior, c.period);
     m.translation[2] = one_plus_cos(-c.vertical, c.period);
+    m.translation[2].value -= c.stop_gap;
     return m;
 }
 

@@ -11,7 +11,8 @@
 //    1 s). Each component is a (1 + cos) cycle that starts open and closes at half a period:
 //      z(t) = -A_z (1 + cos wt),  y(t) = A_y (1 + cos wt) (opening goes forward),
 //      x(t) = A_x (1 + cos wt) (towards the working side, +x for the right molars),
-//    so the teeth meet (zero displacement) at t = T/2, 3T/2, ... and the gap is 2 A_z at t = 0.
+//    so the teeth meet (zero displacement) at t = T/2, 3T/2, ... and the gap is 2 A_z at t = 0;
+//    with a stop gap g, z(t) = -g - A_z (1 + cos wt): the jaw closes to g short of occlusion.
 //    "Amplitude 4 mm" is read as the sinusoid's amplitude: an 8 mm opening at the start, which
 //    with a 7 mm food gives the paper's "no force for the first 0.1 s".
 // Tongue (experiment 1): joint-angle keyframes for a four-joint skin (skinning.hpp): after
@@ -39,6 +40,7 @@ struct ChewingCycle {
     double anteroposterior = 1.5e-3;  // A_y, m
     double mediolateral = 0.5e-3;     // A_x, m, towards +x
     double period = 1;                // s
+    double stop_gap = 0;              // m: the jaw stays this far below occlusion
 };
 MotionConfig chewing_motion(const ChewingCycle& cycle);
 

@@ -265,6 +265,9 @@ struct KeyMeasures {
     std::string wall;
     Peak vertical, magnitude;
     double work_mj = no_value, max_area_mm2 = no_value, end_time = no_value;
+    // The first probe row with two or more fragments (the food splits), and the food's mean
+    // damage there (the paper reports the mean damage at fracture).
+    double split_time = no_value, split_damage_mean = no_value;
 };
 
 KeyMeasures key_measures(const RunData& r) {
@@ -283,6 +286,14 @@ KeyMeasures key_measures(const RunData& r) {
         return w.empty() ? std::string() : w.front();
     }();
     if (!work_wall.empty()) k.work_mj = last_finite(p.find(work_wall + "_work")) * 1e3;
+    if (const auto* fragments = p.find("fragments"))
+        for (std::size_t row = 0; row < fragments->size() && row < time.size(); ++row)
+            if ((*fragments)[row] >= 2) {
+                k.split_time = time[row];
+                if (const auto* d = p.find(r.food + "_damage_mean"))
+                    if (row < d->size()) k.split_damage_mean = (*d)[row];
+                break;
+            }
     return k;
 }
 
@@ -418,14 +429,16 @@ void add_figures(Page& page, const std::vector<Figure>& figures) {
 std::string key_measure_headers() {
     return "<th>wall</th><th>peak vertical force, N</th><th>at t, s</th>"
            "<th>peak |force|, N</th><th>at t, s</th><th>work at end, mJ</th>"
-           "<th>max contact area, mm<sup>2</sup></th>";
+           "<th>max contact area, mm<sup>2</sup></th><th>splits at t, s</th>"
+           "<th>mean damage then</th>";
 }
 
 std::string key_measure_cells(const KeyMeasures& k) {
     return fmt::format("<td class=\"text\">{}</td>",
                        k.wall.empty() ? "&ndash;" : xml_escape(k.wall)) +
            cell(k.vertical.value) + cell(k.vertical.time) + cell(k.magnitude.value) +
-           cell(k.magnitude.time) + cell(k.work_mj) + cell(k.max_area_mm2);
+           cell(k.magnitude.time) + cell(k.work_mj) + cell(k.max_area_mm2) +
+           cell(k.split_time) + cell(k.split_damage_mean);
 }
 
 std::string stats_headers() {

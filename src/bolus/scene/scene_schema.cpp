@@ -246,7 +246,10 @@ Table region_table() {
                 v.params.push_back(s::vec3("offset")
                                        .with_default(d.food_offset)
                                        .with_unit("m")
-                                       .describe("Added to the placed position (+y forward)."));
+                                       .describe("Moves the food from the site (+y forward): "
+                                                 "x and y before it is lowered onto the teeth "
+                                                 "(it rests on whatever teeth are under it), "
+                                                 "z after."));
                 v.params.push_back(
                     s::vec3("rotate")
                         .with_default(d.food_rotate_deg)
@@ -459,6 +462,13 @@ Table mouth_table() {
                            .with_unit("s")
                            .above(0)
                            .describe("The chewing cycle's period."));
+    t.params.push_back(s::number("chew_stop_gap")
+                           .with_default(d.chew_stop_gap)
+                           .with_unit("m")
+                           .at_least(0)
+                           .describe("How far short of occlusion the jaw stops at each closure "
+                                     "(vertical): 0 brings the teeth together; a food cannot be "
+                                     "squeezed thinner than about a particle spacing."));
     t.params.push_back(
         s::string("jaw_file")
             .with_default(std::string())
@@ -1250,6 +1260,7 @@ class Converter {
         m.chew_anteroposterior = r.number("chew_anteroposterior");
         m.chew_mediolateral = r.number("chew_mediolateral");
         m.chew_period = r.number("chew_period");
+        m.chew_stop_gap = r.number("chew_stop_gap");
         if (m.jaw == MouthConfig::Jaw::keyframes) {
             if (r.string("jaw_file").empty())
                 errors_.error(r.where("jaw"), r.path("jaw_file"),
