@@ -152,7 +152,8 @@ TEST(AnatomyMouth, ClosedIncisorsOverlapLikeScissorBlades) {
             << up << "-" << low;
         EXPECT_GT(b.incisal_or_cusp_tip.z, 0.6 * m.params.overbite) << low;
         EXPECT_LE(b.incisal_or_cusp_tip.z, m.params.overbite) << low;
-        EXPECT_LE(min_distance(a.mesh, b.mesh), 0.3 * mm) << up << "-" << low;
+        EXPECT_NEAR(min_distance(a.mesh, b.mesh), m.params.incisal_clearance, 0.05 * mm)
+            << up << "-" << low;
         EXPECT_FALSE(meshes_intersect(a.mesh, b.mesh)) << up << "-" << low;
     }
     EXPECT_NEAR(m.lower_incisal_point.z, m.tooth("41").incisal_or_cusp_tip.z, 1e-12);

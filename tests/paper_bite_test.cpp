@@ -1,9 +1,9 @@
 // The paper's jelly-bean bite (experiment 2) at a coarse resolution (resolution factor 4,
 // about 440 particles, dx = 0.96 mm): the occlusal force on the lower teeth rises from zero as the
 // incisal edges close on the bean, peaks and falls again as the bean flows plastically out of the
-// closing gap; the work done by the teeth only grows; the von Mises stress is capped at the
-// yield stress. The run stops at 0.76 s, before the incisal edges close to less than a
-// particle spacing (docs/paper-reproduction.md). About half a minute on two cores.
+// closing gap and falls to about zero as the edges, passing each other like scissor blades, cut
+// the bean into two fragments; the work done by the teeth only grows; the von Mises stress is
+// capped at the yield stress. The whole 0.8 s bite, about half a minute on two cores.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,14 +24,15 @@ TEST(PaperBite, CoarseJellyBeanForceRisesPeaksAndFalls) {
     std::vector<double> time, force, work;
     double von_mises_max = 0;
     double next = 0;
-    while (sim.time() < 0.76) {
+    Simulation::FragmentReport pieces;
+    while (sim.time() < scene.end_time) {
         sim.step();
         if (sim.time() < next) continue;
         next += 0.005;
         time.push_back(sim.time());
         force.push_back(-sim.wall_force()[lower].z);  // the bean pushes the lower teeth down
         work.push_back(sim.wall_work()[lower]);
-        sim.update_derived_fields();
+        pieces = sim.update_derived_fields();
         for (const double s : sim.particles()[sim.fields().von_mises])
             von_mises_max = std::max(von_mises_max, s);
     }
@@ -42,9 +43,10 @@ TEST(PaperBite, CoarseJellyBeanForceRisesPeaksAndFalls) {
     // A peak of a few tenths of a newton in the second half of the bite ...
     EXPECT_GT(*peak, 0.2);
     EXPECT_LT(*peak, 5.0);
-    EXPECT_GT(time[at], 0.4);
-    // ... and a fall towards zero by the end, as the bean flows out of the closing gap.
-    EXPECT_LT(force.back(), 0.3 * *peak);
+    EXPECT_GT(time[at], 0.3);
+    // ... and a fall to about zero by the end, the bean cut in two.
+    EXPECT_LT(force.back(), 0.1 * *peak);
+    EXPECT_GE(pieces.count, 2u);
     // The teeth only do work on the bean, most of it after the contact starts.
     for (std::size_t k = 1; k < work.size(); ++k) EXPECT_GE(work[k], work[k - 1] - 1e-9);
     EXPECT_GT(work.back(), 0.5e-3);

@@ -79,8 +79,13 @@ TEST(MouthScene, TheBiteClosesTheIncisorsAtItsEnd) {
     const Vec3 closed = lower.motion->pose(scene.mouth.bite_duration).apply(tip);
     EXPECT_LT(open.z, tip.z - 0.010);  // 8 degrees about the hinge: about 12 mm lower
     EXPECT_LT(norm(closed - tip), 1e-12);
-    // Closed, the upper and lower central incisor edges meet within a particle spacing.
-    EXPECT_LT(min_distance(mouth.tooth("11").mesh, mouth.tooth("41").mesh), scene.spacing);
+    // Closed, the lower central incisor's edge is above and behind the upper one's (they have
+    // passed each other), incisal_clearance from its crown.
+    const Vec3 upper_tip = mouth.tooth("11").incisal_or_cusp_tip;
+    EXPECT_GT(closed.z, upper_tip.z + 1e-3);
+    EXPECT_LT(closed.y, upper_tip.y - 2e-3);
+    EXPECT_NEAR(min_distance(mouth.tooth("11").mesh, mouth.tooth("41").mesh),
+                mouth.params.incisal_clearance, 0.05e-3);
 }
 
 TEST(MouthScene, RunsAFewStepsAndReportsWorkAndContact) {

@@ -99,7 +99,7 @@ Mouth build_mouth(const MouthParameters& params) {
     for (TriangleMesh* m : {&mouth.lower_gum, &mouth.floor, &mouth.tongue})
         transform(*m, 1, back_by_overjet);
     for (Vec3& j : mouth.tongue_joints) j += back_by_overjet;
-    raise_lower_teeth(mouth, true, params.occlusal_gap, params.overbite);
+    raise_lower_teeth(mouth, true, params.incisal_clearance, params.overbite);
     raise_lower_teeth(mouth, false, params.occlusal_gap, 3 * mm);
     mouth.lower_incisal_point = {0, mouth.tooth("41").incisal_or_cusp_tip.y,
                                  mouth.tooth("41").incisal_or_cusp_tip.z};

@@ -77,9 +77,10 @@ struct MouthParameters {
     double root_stump = 3.0e-3;         // crown continued past the cervical line into the gum
     double interproximal_gap = 0.1e-3;  // between neighbouring crowns at their contacts
     double occlusal_gap = 0.15e-3;      // between upper and lower occlusal planes, closed
-    double overjet = 2.5e-3;   // lower incisal edges behind the upper ones, closed (horizontal)
-    double overbite = 2.5e-3;  // and above them (vertical), at most: the rise stops occlusal_gap
-                               // from the upper teeth
+    double overjet = 3.5e-3;   // lower incisal edges behind the upper ones, closed (horizontal)
+    double overbite = 2.5e-3;  // and above them (vertical), at most: the rise stops
+                               // incisal_clearance from the upper teeth
+    double incisal_clearance = 1.0e-3;  // closed, lower incisors and canines to the upper crowns
     double gum_height = 12.0e-3;        // gum margin to the base of the gum solid
     double gum_cover = 1.0e-3;          // how much of each crown's cervical end the gum covers
     double gum_thickness = 1.5e-3;      // gum beyond the crowns' buccal and lingual faces
@@ -88,7 +89,7 @@ struct MouthParameters {
     double cheek_thickness = 5.0e-3;
     double floor_depth = 16.0e-3;  // top of the floor of the mouth below the lower plane
     double floor_thickness = 4.0e-3;
-    double tongue_depth = 2.0e-3;      // tongue dorsum below the lower occlusal plane
+    double tongue_depth = 2.0e-3;      // tongue dorsum below the lower occlusal plane (< 0: above)
     double tongue_length = 46.0e-3;    // tip to the back of the modelled tongue body
     double tongue_clearance = 1.0e-3;  // tongue to the lower teeth, gum and floor at rest
     double part_gap = 0.3e-3;          // palate-gum and floor-gum seams

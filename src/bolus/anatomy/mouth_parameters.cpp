@@ -20,9 +20,13 @@
 //    Bergstrom, radiographically, mean 18, range 12-24; reviewed by Christensen, "Balkwill's
 //    angle for complete dentures", J. Prosthet. Dent.). 18 degrees puts the condyles 26.8 mm
 //    above the occlusal plane and 82.4 mm behind the incisal point.
-//  * Overjet and overbite 2.5 mm each: the middle of the normal 2-3 mm ranges (Proffit, Fields &
-//    Sarver, "Contemporary Orthodontics", 4th ed. 2007, ch. 1: normal overjet and overbite
-//    2-3 mm), so the incisors pass each other like scissor blades at the end of a bite.
+//  * Overjet 3.5 mm and overbite up to 2.5 mm (Proffit, Fields & Sarver, "Contemporary
+//    Orthodontics", 4th ed. 2007, ch. 1: normal overjet and overbite 2-3 mm), so that the
+//    incisors pass each other like scissor blades at the end of a bite. The overjet is at the
+//    top of the normal range because the lower incisors stop incisal_clearance = 1 mm short of
+//    the upper crowns (in life they touch their lingual faces; a food cannot be squeezed thinner
+//    than about a particle spacing, and the paper's coarsest runs' spacing is 0.7-0.9 mm):
+//    with 3.5 mm they still rise 2.2 mm behind the upper incisors.
 //  * Palatal vault about 18-20 mm above the occlusal plane, gingiva 1-2 mm thick, gape 8 degrees
 //    (the paper's bite closes by 8 degrees; MODEL.md).
 #include <fmt/format.h>
@@ -79,6 +83,7 @@ std::vector<ParameterSpec> parameter_specs() {
     BOLUS_LENGTH(occlusal_gap, 0.02, 2);
     BOLUS_LENGTH(overjet, 0, 6);
     BOLUS_LENGTH(overbite, 0, 6);
+    BOLUS_LENGTH(incisal_clearance, 0.02, 3);
     BOLUS_LENGTH(gum_height, 4, 30);
     BOLUS_LENGTH(gum_cover, 0, 3);
     BOLUS_LENGTH(gum_thickness, 0.5, 5);
@@ -87,7 +92,7 @@ std::vector<ParameterSpec> parameter_specs() {
     BOLUS_LENGTH(cheek_thickness, 1, 20);
     BOLUS_LENGTH(floor_depth, 8, 30);
     BOLUS_LENGTH(floor_thickness, 1, 10);
-    BOLUS_LENGTH(tongue_depth, 0.5, 8);
+    BOLUS_LENGTH(tongue_depth, -3, 8);
     BOLUS_LENGTH(tongue_length, 25, 70);
     BOLUS_LENGTH(tongue_clearance, 0.2, 5);
     BOLUS_LENGTH(part_gap, 0.02, 2);
