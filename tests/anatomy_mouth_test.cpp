@@ -1,6 +1,7 @@
 // The procedural mouth: closed outward parts, FDI teeth, arch widths, occlusion (incisors with
-// overjet and overbite, molars cusp to cusp without interpenetration), a rest pose where nothing touches but
-// the teeth and their gums, food placement, parameter validation. Coarse cells keep it quick.
+// overjet and overbite, molars cusp to cusp without interpenetration), a rest pose where nothing
+// touches but the teeth and their gums, food placement, parameter validation. Coarse cells keep it
+// quick.
 #include <gtest/gtest.h>
 
 #include <cmath>

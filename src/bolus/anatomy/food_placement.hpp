@@ -6,9 +6,9 @@
 // site in plan view, moves it by the horizontal part of `offset` (x, y), lowers it along -z until
 // it is `clearance` above the opened lower dentition, measured with min_distance against every
 // lower tooth (so a food moved along the arch rests on whichever teeth are under it, and never
-// inside a neighbour), then adds the vertical part of `offset` (z). The drop is a distance-bounded descent (each step lowers the
-// food by the current distance less the clearance, which can never make it penetrate; it
-// converges like sphere tracing).
+// inside a neighbour), then adds the vertical part of `offset` (z). The drop is a distance-bounded
+// descent (each step lowers the food by the current distance less the clearance, which can never
+// make it penetrate; it converges like sphere tracing).
 //   right_central_incisors: x midway between the crown centres of 11 and the opened 41, y that
 //     of the opened 41's incisal edge, resting on 41 (below 11's incisal edge).
 //   right_first_molars: centred on the opened 46's occlusal centre, resting on 46 under 16.

@@ -437,8 +437,8 @@ std::string key_measure_cells(const KeyMeasures& k) {
     return fmt::format("<td class=\"text\">{}</td>",
                        k.wall.empty() ? "&ndash;" : xml_escape(k.wall)) +
            cell(k.vertical.value) + cell(k.vertical.time) + cell(k.magnitude.value) +
-           cell(k.magnitude.time) + cell(k.work_mj) + cell(k.max_area_mm2) +
-           cell(k.split_time) + cell(k.split_damage_mean);
+           cell(k.magnitude.time) + cell(k.work_mj) + cell(k.max_area_mm2) + cell(k.split_time) +
+           cell(k.split_damage_mean);
 }
 
 std::string stats_headers() {

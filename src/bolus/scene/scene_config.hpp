@@ -167,9 +167,9 @@ struct MouthConfig {
     Jaw jaw = Jaw::still;
     double bite_duration = 0.8;  // s
     double chew_vertical = 4e-3, chew_anteroposterior = 1.5e-3, chew_mediolateral = 0.5e-3;
-    double chew_period = 1;  // s
+    double chew_period = 1;    // s
     double chew_stop_gap = 0;  // m, short of occlusion at each closure
-    std::string jaw_file;    // keyframes: CSV with time, opening_deg, x_mm, y_mm, z_mm
+    std::string jaw_file;      // keyframes: CSV with time, opening_deg, x_mm, y_mm, z_mm
     std::optional<Vec3> hinge_point, hinge_axis;  // override the procedural jaw joint
     enum class Tongue { still, stir };
     Tongue tongue = Tongue::still;
