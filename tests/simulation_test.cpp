@@ -164,3 +164,42 @@ region = { shape = "sphere", center = [-0.006, 0, 0], radius = 0.002 }
     EXPECT_EQ(sim.particles().size(), start - flying);
     for (const std::int32_t b : sim.particles()[sim.fields().body]) EXPECT_EQ(b, 1);
 }
+
+// A drop thrown out of the domain: with remove_escaped_fluid its particles are removed and
+// counted, and the rest of the fluid runs on; without, the first one out stops the run as a leak.
+TEST(Simulation, FluidThatLeavesTheDomainIsRemovedOnlyWhenAsked) {
+    const std::string text = R"(
+[scene]
+name = "drip"
+[simulation]
+spacing = 0.001
+max_speed = 2
+gravity = [0, 0, 0]
+domain_min = [-0.01, -0.01, -0.01]
+domain_max = [0.01, 0.01, 0.01]
+REMOVE
+[[fluid]]
+name = "drop"
+initial_velocity = [1, 0, 0]
+region = { shape = "sphere", center = [0.0, 0, 0], radius = 0.002 }
+[[fluid]]
+name = "pool"
+region = { shape = "sphere", center = [-0.006, 0, 0], radius = 0.002 }
+)";
+    const auto scene = [&](bool remove) {
+        std::string t = text;
+        t.replace(t.find("REMOVE"), 6, remove ? "remove_escaped_fluid = true" : "");
+        return load_scene_text(t, "drip.toml", ".");
+    };
+    Simulation sim(scene(true));
+    const std::size_t start = sim.particles().size();
+    std::size_t drop = 0;
+    for (const std::int32_t b : sim.particles()[sim.fields().body]) drop += b == 0;
+    while (sim.time() < 0.015) sim.step();
+    EXPECT_EQ(sim.removed_particles(), drop);
+    EXPECT_EQ(sim.particles().size(), start - drop);
+    for (const std::int32_t b : sim.particles()[sim.fields().body]) EXPECT_EQ(b, 1);
+
+    Simulation strict(scene(false));
+    EXPECT_THROW(while (strict.time() < 0.015) strict.step(), NumericalError);
+}

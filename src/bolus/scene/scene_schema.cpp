@@ -750,6 +750,12 @@ Table build_scene_schema() {
                  .describe("Settling phase: before this time velocities relax towards rest with a "
                            "time constant of settle_time / 10 (dynamic relaxation), so the run "
                            "starts from equilibrium; 0 switches it off."));
+    add(sim, s::boolean("remove_escaped_fluid")
+                 .with_default(d.remove_escaped_fluid)
+                 .describe("Fluid particles that leave the domain are removed and counted "
+                           "(removed_particles in probes.csv), as solid ones always are: saliva "
+                           "that runs out of a mouth without lips. Off, a fluid particle leaving "
+                           "the domain stops the run as a leak. Many at once stop it either way."));
     add(sim, s::number("xsph").with_default(d.xsph).with_unit("1").at_least(0).at_most(1).describe(
                  "The XSPH velocity smoothing epsilon (Monaghan 1989); 0 is off."));
 
@@ -925,6 +931,7 @@ class Converter {
         c.density_diffusion = sim.number("density_diffusion");
         c.xsph = sim.number("xsph");
         c.settle_time = sim.number("settle_time");
+        c.remove_escaped_fluid = sim.boolean("remove_escaped_fluid");
 
         const s::Reader penalty = *root.table("penalty");
         c.penalty_strength = penalty.number("strength");

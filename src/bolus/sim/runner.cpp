@@ -62,6 +62,7 @@ std::vector<std::string> probe_columns(const Simulation& sim) {
     for (const auto& body : sim.bodies())
         if (!body.solid())
             for (const char* q : {"speed_mean", "speed_max"}) c.push_back(body.name + "_" + q);
+    if (!sim.has_solids() && sim.scene().remove_escaped_fluid) c.push_back("removed_particles");
     if (sim.has_solids()) {
         for (const char* q :
              {"elastic_energy", "momentum_x", "momentum_y", "momentum_z", "fragments",
@@ -107,6 +108,8 @@ std::vector<double> probe_row(Simulation& sim) {
             if (!bodies[b].solid())
                 row.insert(row.end(), {count[b] > 0 ? sum[b] / count[b] : 0.0, top[b]});
     }
+    if (!sim.has_solids() && sim.scene().remove_escaped_fluid)
+        row.push_back(static_cast<double>(sim.removed_particles()));
     if (sim.has_solids()) {
         const Simulation::FragmentReport fr = sim.update_derived_fields();
         const Vec3 p = sim.momentum();

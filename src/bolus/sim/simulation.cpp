@@ -619,7 +619,7 @@ void Simulation::step() {
         parallel_for(n, [&](std::size_t i) { v[i] *= factor; });
     }
     walls_.move_vertices(time_);
-    if (has_solids()) remove_escaped_solids();
+    if (has_solids() || scene_.remove_escaped_fluid) remove_escaped_particles();
     compute_pressure(store_, f_, bodies_, materials_, store_[f_.density], store_[f_.pressure]);
     check_state();
     dt_ = next_time_step();
@@ -666,46 +666,49 @@ void Simulation::hold_clamped(std::span<Vec3> velocity) {
     });
 }
 
-void Simulation::remove_escaped_solids() {
+void Simulation::remove_escaped_particles() {
     const auto x = store_[f_.position];
-    const auto material = store_[f_.material];
     const std::size_t n = x.size();
-    std::vector<std::uint32_t> kept;
-    bool any = false;
-    for (std::size_t i = 0; i < n && !any; ++i) {
-        if (material[i] < 0) continue;
+    // The material field exists only in scenes with solids (-1 for fluid particles).
+    const std::span<const std::int32_t> material =
+        has_solids() ? std::span<const std::int32_t>(store_[f_.material])
+                     : std::span<const std::int32_t>();
+    const bool fluid_too = scene_.remove_escaped_fluid;
+    const auto removable = [&](std::size_t i) {
+        return fluid_too || (!material.empty() && material[i] >= 0);
+    };
+    const auto outside = [&](std::size_t i) {
         for (int a = 0; a < 3; ++a)
             if (!box_.periodic[a] &&
                 (x[i][a] < scene_.domain_min[a] || x[i][a] > scene_.domain_max[a]))
-                any = true;
-    }
+                return true;
+        return false;
+    };
+    bool any = false;
+    for (std::size_t i = 0; i < n && !any; ++i) any = removable(i) && outside(i);
     if (!any) return;
+    std::vector<std::uint32_t> kept;
     kept.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
-        bool out = false;
-        if (material[i] >= 0)
-            for (int a = 0; a < 3; ++a)
-                out = out || (!box_.periodic[a] &&
-                              (x[i][a] < scene_.domain_min[a] || x[i][a] > scene_.domain_max[a]));
-        if (out)
+        if (removable(i) && outside(i))
             ++removed_particles_;
         else
             kept.push_back(static_cast<std::uint32_t>(i));
     }
-    // A few escaped particles are chips or a squeezed-out layer; many at once are a blow-up,
-    // and removing them would hide it.
+    // A few escaped particles are chips, a squeezed-out layer or drops; many at once are a
+    // blow-up, and removing them would hide it.
     const std::size_t escaped = n - kept.size();
-    std::size_t solids = 0;
-    for (std::size_t i = 0; i < n; ++i) solids += material[i] >= 0;
-    if (escaped > std::max<std::size_t>(50, solids / 20)) {
+    std::size_t candidates = 0;
+    for (std::size_t i = 0; i < n; ++i) candidates += removable(i);
+    if (escaped > std::max<std::size_t>(50, candidates / 20)) {
         std::size_t first = 0;
         while (first < n &&
                std::binary_search(kept.begin(), kept.end(), static_cast<std::uint32_t>(first)))
             ++first;
         fail(first,
-             fmt::format("{} solid particles left the domain in one step (of {}): at ({:.4g}, "
+             fmt::format("{} particles left the domain in one step (of {}): at ({:.4g}, "
                          "{:.4g}, {:.4g}) m",
-                         escaped, solids, x[first].x, x[first].y, x[first].z),
+                         escaped, candidates, x[first].x, x[first].y, x[first].z),
              "a blow-up, often two walls closing to less than a particle spacing with food "
              "between them (at a coarse resolution factor, the last moments of a bite)");
     }

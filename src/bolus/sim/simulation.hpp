@@ -142,7 +142,9 @@ class Simulation {
     // Solid densities below solid_min_density_ratio rho0 are raised to it (a particle squeezed
     // out of a closing gap between two teeth would otherwise expand without bound).
     void keep_solid_density_floor(std::span<double> density);
-    void remove_escaped_solids();
+    // Removes the solid particles (and, with remove_escaped_fluid, the fluid ones) that left
+    // the domain, counting them; many at once fail the run as a blow-up.
+    void remove_escaped_particles();
     bool lists_need_rebuild() const;
     void rebuild_lists();
     // Rates at the given state (the walls must already be where that state's time puts them).
