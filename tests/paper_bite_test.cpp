@@ -4,11 +4,13 @@
 // in the second half of the bite; the work done by the teeth only grows; the von Mises stress
 // is capped at the yield stress; nothing leaves the mouth. About half a minute on two cores.
 //
-// Not checked, because at these resolutions it does not happen reliably: the fall to zero as
-// the bean is cut in two. The incisors pass each other 1 mm apart (incisal_clearance), less
-// than the kernel support at these spacings, so the two sides stay bonded; at factor 3 the
-// frictionless bean mostly turns between the offset edges and slips out with a small piece cut
-// off, at factors 3.5 and 4 it stays in the gap, squeezed (docs/paper-reproduction.md).
+// Not checked in this first test, because at these resolutions it does not happen for every
+// bean: the fall to zero as the bean is cut in two (the second test checks it for the paper's K
+// variant, where it does). The incisors pass each other 1 mm apart (incisal_clearance), less
+// than the kernel support at these spacings, so the two sides stay bonded while the bean stays
+// in the gap (the scene's bean at factors 3, 3.5 and 4); the paper's K variants at factor 3
+// instead turn between the offset edges and slip out, a small piece cut off
+// (docs/paper-reproduction.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -54,5 +56,31 @@ TEST(PaperBite, CoarseJellyBeanForceRisesAndPeaks) {
     // Perfectly plastic: the von Mises stress never exceeds the yield stress (to round-off).
     EXPECT_LE(von_mises_max, yield * (1 + 1e-9));
     EXPECT_GT(von_mises_max, 0.99 * yield);
+    EXPECT_EQ(sim.removed_particles(), 0u);
+}
+
+// The paper's K variant (K 3.15 MPa, G = 6/13 K) at resolution factor 3 (1,027 particles): the
+// force rises, peaks and falls to about zero as the bean leaves the closing gap in two fragments
+// (it turns between the offset incisal edges and slips out behind the upper incisors, a few per
+// cent of it cut off: docs/paper-reproduction.md). About a minute and a half on two cores.
+TEST(PaperBite, CoarseBeanOfThePapersKVariantEndsInTwoPiecesWithTheForceGone) {
+    SceneConfig scene = load_scene(
+        "jelly-bean-bite", {"simulation.resolution_factor=3", "material[0].bulk_modulus=3.15e6",
+                            "material[0].shear_modulus=1.454e6"});
+    Simulation sim(scene);
+    const std::size_t lower = 1;
+    ASSERT_EQ(sim.walls().bodies()[lower].name, "lower_teeth");
+    double peak = 0, next = 0, last = 0;
+    while (sim.time() < scene.end_time) {
+        sim.step();
+        if (sim.time() < next) continue;
+        next += 0.005;
+        last = -sim.wall_force()[lower].z;
+        peak = std::max(peak, last);
+    }
+    EXPECT_GT(peak, 0.2);
+    EXPECT_LT(last, 0.05 * peak);
+    const Simulation::FragmentReport pieces = sim.update_derived_fields();
+    EXPECT_GE(pieces.count, 2u);
     EXPECT_EQ(sim.removed_particles(), 0u);
 }
