@@ -62,7 +62,8 @@ TEST(PaperBite, CoarseJellyBeanForceRisesAndPeaks) {
 // The paper's K variant (K 3.15 MPa, G = 6/13 K) at resolution factor 3 (1,027 particles): the
 // force rises, peaks and falls to about zero as the bean leaves the closing gap in two fragments
 // (it turns between the offset incisal edges and slips out behind the upper incisors, a few per
-// cent of it cut off: docs/paper-reproduction.md). About a minute and a half on two cores.
+// cent of it cut off: docs/paper-reproduction.md). About a minute and a half on two free cores
+// (the scene's own bean at this resolution: 98 s).
 TEST(PaperBite, CoarseBeanOfThePapersKVariantEndsInTwoPiecesWithTheForceGone) {
     SceneConfig scene = load_scene(
         "jelly-bean-bite", {"simulation.resolution_factor=3", "material[0].bulk_modulus=3.15e6",

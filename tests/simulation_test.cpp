@@ -132,6 +132,20 @@ TEST(Simulation, WallSamplesFollowTheirBody) {
     EXPECT_GT(sim.neighbour_rebuilds(), 0u);
 }
 
+namespace {
+// Runs to 0.015 s, in which body 0 flies out of the domain: every one of its particles is
+// removed and counted, and only body 1's stay.
+void expect_body_zero_removed(Simulation& sim) {
+    const std::size_t start = sim.particles().size();
+    std::size_t leaving = 0;
+    for (const std::int32_t b : sim.particles()[sim.fields().body]) leaving += b == 0;
+    while (sim.time() < 0.015) sim.step();
+    EXPECT_EQ(sim.removed_particles(), leaving);
+    EXPECT_EQ(sim.particles().size(), start - leaving);
+    for (const std::int32_t b : sim.particles()[sim.fields().body]) EXPECT_EQ(b, 1);
+}
+}  // namespace
+
 TEST(Simulation, SolidParticlesThatLeaveTheDomainAreRemovedNotAFailure) {
     const char* text = R"(
 [scene]
@@ -156,13 +170,7 @@ material = "gel"
 region = { shape = "sphere", center = [-0.006, 0, 0], radius = 0.002 }
 )";
     Simulation sim(load_scene_text(text, "escape.toml", "."));
-    const std::size_t start = sim.particles().size();
-    std::size_t flying = 0;
-    for (const std::int32_t b : sim.particles()[sim.fields().body]) flying += b == 0;
-    while (sim.time() < 0.015) sim.step();
-    EXPECT_EQ(sim.removed_particles(), flying);
-    EXPECT_EQ(sim.particles().size(), start - flying);
-    for (const std::int32_t b : sim.particles()[sim.fields().body]) EXPECT_EQ(b, 1);
+    expect_body_zero_removed(sim);
 }
 
 // A drop thrown out of the domain: with remove_escaped_fluid its particles are removed and
@@ -192,13 +200,7 @@ region = { shape = "sphere", center = [-0.006, 0, 0], radius = 0.002 }
         return load_scene_text(t, "drip.toml", ".");
     };
     Simulation sim(scene(true));
-    const std::size_t start = sim.particles().size();
-    std::size_t drop = 0;
-    for (const std::int32_t b : sim.particles()[sim.fields().body]) drop += b == 0;
-    while (sim.time() < 0.015) sim.step();
-    EXPECT_EQ(sim.removed_particles(), drop);
-    EXPECT_EQ(sim.particles().size(), start - drop);
-    for (const std::int32_t b : sim.particles()[sim.fields().body]) EXPECT_EQ(b, 1);
+    expect_body_zero_removed(sim);
 
     Simulation strict(scene(false));
     EXPECT_THROW(while (strict.time() < 0.015) strict.step(), NumericalError);

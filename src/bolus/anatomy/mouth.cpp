@@ -43,7 +43,7 @@ void raise_lower_teeth(Mouth& mouth, bool anterior, double gap, double limit) {
         Vec3 rise{0, 0, 0};
         for (int i = 0; i < 200 && rise.z < limit; ++i) {
             const double step = shifted_distance(tooth_tree, rise, upper_tree, 1.0) - gap;
-            if (std::abs(step) < 1e-8 || (!anterior && rise.z + step > limit)) break;
+            if (std::abs(step) < 1e-8) break;
             rise.z = std::min(rise.z + step, limit);
         }
         transform(t.mesh, 1, rise);

@@ -441,6 +441,15 @@ std::string key_measure_cells(const KeyMeasures& k) {
            cell(k.split_damage_mean);
 }
 
+// The number of header cells in a row of them.
+std::size_t cells_in(const std::string& headers) {
+    std::size_t count = 0;
+    for (std::size_t at = headers.find("<th"); at != std::string::npos;
+         at = headers.find("<th", at + 1))
+        ++count;
+    return count;
+}
+
 std::string stats_headers() {
     return "<th>mean von Mises, kPa</th><th>max von Mises, kPa</th>"
            "<th>mean plastic strain</th><th>max plastic strain</th>"
@@ -875,7 +884,9 @@ fs::path write_sweep_report(const fs::path& dir, const ReportOptions& options) {
                                fragments_at(v.run->probes, last)) +
                    "<td>" + json_text(v.run->summary, "particles") + "</td>";
         } else {
-            row += "<td colspan=\"16\" class=\"text\">no probes</td>";
+            // In place of the key measures, the end time, the statistics and the particles.
+            row += fmt::format("<td colspan=\"{}\" class=\"text\">no probes</td>",
+                               cells_in(key_measure_headers()) + 1 + cells_in(stats_headers()) + 1);
         }
         row += cell(v.wall_seconds) + "<td class=\"text\">" +
                (v.error.empty() ? "" : "<pre>" + xml_escape(v.error) + "</pre>") + "</td></tr>\n";

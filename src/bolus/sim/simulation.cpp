@@ -684,13 +684,15 @@ void Simulation::remove_escaped_particles() {
                 return true;
         return false;
     };
-    bool any = false;
-    for (std::size_t i = 0; i < n && !any; ++i) any = removable(i) && outside(i);
-    if (!any) return;
+    std::size_t first = 0;  // the first escaped particle; n when none did (the usual step)
+    while (first < n && !(removable(first) && outside(first))) ++first;
+    if (first == n) return;
     std::vector<std::uint32_t> kept;
     kept.reserve(n);
+    std::size_t candidates = 0;
     for (std::size_t i = 0; i < n; ++i) {
-        if (removable(i) && outside(i))
+        candidates += removable(i);
+        if (i >= first && removable(i) && outside(i))
             ++removed_particles_;
         else
             kept.push_back(static_cast<std::uint32_t>(i));
@@ -698,13 +700,7 @@ void Simulation::remove_escaped_particles() {
     // A few escaped particles are chips, a squeezed-out layer or drops; many at once are a
     // blow-up, and removing them would hide it.
     const std::size_t escaped = n - kept.size();
-    std::size_t candidates = 0;
-    for (std::size_t i = 0; i < n; ++i) candidates += removable(i);
     if (escaped > std::max<std::size_t>(50, candidates / 20)) {
-        std::size_t first = 0;
-        while (first < n &&
-               std::binary_search(kept.begin(), kept.end(), static_cast<std::uint32_t>(first)))
-            ++first;
         fail(first,
              fmt::format("{} particles left the domain in one step (of {}): at ({:.4g}, "
                          "{:.4g}, {:.4g}) m",

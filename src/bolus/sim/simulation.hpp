@@ -101,7 +101,8 @@ class Simulation {
     // moving bodies with a work point (WallConfig::work_point); 0 for the others.
     const std::vector<double>& wall_work() const { return wall_work_; }
     // Solid particles that left the domain (chips a fracture threw off, particles squeezed out
-    // of a closing gap at high speed) are removed from the run, not a failure: how many so far.
+    // of a closing gap at high speed), and fluid ones with remove_escaped_fluid, are removed from
+    // the run, not a failure: how many so far.
     std::size_t removed_particles() const { return removed_particles_; }
 
     double kinetic_energy() const;
