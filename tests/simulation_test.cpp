@@ -1,9 +1,12 @@
 // The simulation loop: checkpoint round trip (bitwise identical continuation), failure
 // reports, and wall motion bookkeeping.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <string>
 
 #include "bolus/core/error.hpp"
 #include "bolus/output/checkpoint.hpp"
@@ -204,4 +207,54 @@ region = { shape = "sphere", center = [-0.006, 0, 0], radius = 0.002 }
 
     Simulation strict(scene(false));
     EXPECT_THROW(while (strict.time() < 0.015) strict.step(), NumericalError);
+}
+
+namespace {
+// Two gel blocks side by side (their facing layers one spacing apart, as one lattice) moving
+// apart at 0.5 m/s each. Returns the lowest pressure any particle reaches over 20 steps.
+double lowest_pressure_of_parting_blocks(bool tension_free_separation) {
+    const std::string text = fmt::format(R"(
+[scene]
+name = "parting"
+[simulation]
+spacing = 0.001
+gravity = [0, 0, 0]
+domain_min = [-0.05, -0.05, -0.05]
+domain_max = [0.05, 0.05, 0.05]
+[solid_numerics]
+tension_free_separation = {}
+[[material]]
+name = "gel"
+bulk_modulus = 1e5
+shear_modulus = 1e4
+[[solid]]
+name = "left"
+material = "gel"
+initial_velocity = [-0.5, 0, 0]
+region = {{ shape = "box", min = [-0.004, -0.003, -0.003], max = [0, 0.003, 0.003] }}
+[[solid]]
+name = "right"
+material = "gel"
+initial_velocity = [0.5, 0, 0]
+region = {{ shape = "box", min = [0, -0.003, -0.003], max = [0.004, 0.003, 0.003] }}
+)",
+                                         tension_free_separation);
+    Simulation sim(load_scene_text(text, "parting.toml", "."));
+    double lowest = 0;
+    for (int k = 0; k < 20; ++k) {
+        sim.step();
+        for (const double p : sim.particles()[sim.fields().pressure]) lowest = std::min(lowest, p);
+    }
+    return lowest;
+}
+}  // namespace
+
+// Two bodies that move apart do not pull on each other (issue 3, part 5): the opening gap
+// relieves compression but leaves no tension. Eq. 1 over every pair (the paper's literal
+// form) puts the facing layers in tension as they part.
+TEST(Simulation, PartingBodiesPutNeitherInTension) {
+    const double with_rule = lowest_pressure_of_parting_blocks(true);
+    const double without = lowest_pressure_of_parting_blocks(false);
+    EXPECT_GE(with_rule, -1e-9);
+    EXPECT_LT(without, -100.0);  // Pa: K = 1e5 Pa, a density drop of 0.1 % is -100 Pa
 }

@@ -117,6 +117,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     const int stress_exponent = s.artificial_stress.exponent;
     const double inverse_w_dx = 1 / kernel.value(dx);
     const bool correct_gradient = s.gradient_correction;
+    const bool tension_free_separation = s.tension_free_separation;
     const double h = s.h;
 
     // A pair with a solid in it (rates.hpp): adds to a_i, a_j and the velocity gradients.
@@ -214,8 +215,20 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 const double v_dot_r = dot(vij, r);
                 // eq. 1, for both: v_ji . grad_b W_ba = v_ij . grad_a W_ab
                 const double continuity = v_dot_r * F;
-                drho_i += sj.m * continuity;
-                drho[j] += si.m * continuity;
+                bool i_takes = true, j_takes = true;
+                if constexpr (Solids) {
+                    // Two solid particles that are not bonded (two bodies, or a broken bond)
+                    // and move apart: the opening gap relieves compression but puts neither
+                    // in tension, as the faces of a crack or two separating bodies.
+                    const RateWorkspace::SolidState& tj = solid[j];
+                    if (tension_free_separation && continuity < 0 && !(ti.fluid | tj.fluid) &&
+                        (ti.bond != tj.bond || ti.bond < 0)) {
+                        i_takes = si.rho > p.rest_density[i];
+                        j_takes = sj.rho > p.rest_density[j];
+                    }
+                }
+                if (i_takes) drho_i += sj.m * continuity;
+                if (j_takes) drho[j] += si.m * continuity;
                 if constexpr (Diffusion) {
                     // delta-SPH (Antuono et al. 2010): delta h c sum_b V_b psi_ab . grad_a W,
                     // psi_ab = 2 (rho_b - rho_a) (x_b - x_a) / (r^2 + eta^2): it diffuses,

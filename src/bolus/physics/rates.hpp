@@ -10,12 +10,14 @@
 // artificial stress and Monaghan's artificial viscosity, and give the velocity gradient of
 // eqs. 11-12; every other pair with a solid in it (two bodies, a broken bond, solid and fluid)
 // only pushes: each side's pressure, its tensile part dropped for solids, and the artificial
-// viscosity (solid-solid) or the fluid's viscous term (solid-fluid). Solids meet walls through
-// the penalty with their own sound speed, D = strength c_a^2, and no friction (the paper's
-// frictionless food-teeth contact), with the wall sample in the artificial viscosity sum as
-// the paper includes wall pairs in eq. 6's viscous term (it damps the approach only).
-// Optional, off unless the scene asks: density diffusion (delta-SPH, Molteni & Colagrossi
-// 2009) and XSPH drift (Monaghan 1989).
+// viscosity (solid-solid) or the fluid's viscous term (solid-fluid). With
+// tension_free_separation (off unless the scene asks) such a pair of solids moving apart
+// enters eq. 1 only to relieve a compressed particle (rho > rho0), so that an opening crack or
+// gap puts neither side in tension. Solids meet walls through the penalty with their own sound
+// speed, D = strength c_a^2, and no friction (the paper's frictionless food-teeth contact), with
+// the wall sample in the artificial viscosity sum as the paper includes wall pairs in eq. 6's
+// viscous term (it damps the approach only). Optional, off unless the scene asks: density diffusion
+// (delta-SPH, Molteni & Colagrossi 2009) and XSPH drift (Monaghan 1989).
 #pragma once
 
 #include <array>
@@ -77,6 +79,9 @@ struct RateSettings {
     ArtificialViscosity artificial_viscosity{};
     ArtificialStress artificial_stress{};
     bool gradient_correction = false;  // velocity gradient times M^{-1} (rates.cpp)
+    // Solid pairs that are not bonded and move apart lower a density only while it is above
+    // rho0 (rates.cpp): no tension across a crack or between two bodies.
+    bool tension_free_separation = false;
     bool solid_wall_viscosity = true;  // solid-wall pairs in the artificial viscosity sum
 };
 

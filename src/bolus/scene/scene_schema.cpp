@@ -832,6 +832,16 @@ Table build_scene_schema() {
                              "for linear fields (Randles & Libersky 1996): without it a free "
                              "surface is too soft (a compressed cylinder's stiffness is 0.93 E "
                              "instead of 1.01 E); false gives the paper's plain sums."));
+    add(solid, s::boolean("tension_free_separation")
+                   .with_default(d.tension_free_separation)
+                   .describe("Two solid particles that are not bonded (two bodies, or the two "
+                             "sides of a broken bond) and move apart lower each other's density "
+                             "(eq. 1) only while it is above rho0: an opening crack or gap "
+                             "relieves compression but puts neither side in tension. Without it "
+                             "the faces of a crack pull on the intact material behind them as "
+                             "they part, and damage runs through a whole candy (the candy "
+                             "scenes turn it on). false: eq. 1 over every pair, as the paper "
+                             "prints it."));
     add(solid,
         s::integer("fragment_min_particles")
             .with_default(d.fragment_min_particles)
@@ -974,6 +984,7 @@ class Converter {
                                static_cast<int>(sn.integer("artificial_stress_exponent"))};
         c.solid_courant = sn.number("courant");
         c.gradient_correction = sn.boolean("gradient_correction");
+        c.tension_free_separation = sn.boolean("tension_free_separation");
         c.wall_viscosity = sn.boolean("wall_viscosity");
         c.solid_min_density_ratio = sn.number("min_density_ratio");
         c.fragment_min_particles = static_cast<int>(sn.integer("fragment_min_particles"));
