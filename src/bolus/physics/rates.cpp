@@ -71,6 +71,11 @@ void prepare_solid_state(const ParticleView& p, const SolidView& sv, const RateS
     });
 }
 
+// Two intact particles of one solid body: the pair carries stress (rates.hpp).
+inline bool bonded(const RateWorkspace::SolidState& a, const RateWorkspace::SolidState& b) {
+    return a.bond == b.bond && a.bond >= 0;
+}
+
 // Adds one particle's reaction on wall body `body` to the thread's totals: the torque about
 // the body's torque point p is sum (x_k - p) x F_k = moment - p x force. Values, not
 // references, so the caller's sums stay in registers.
@@ -126,7 +131,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                           std::uint32_t i, std::uint32_t j, const Vec3& r, double r2, double F,
                           const Vec3& vij, double v_dot_r, Vec3& a_i, Vec3& a_j, Mat3& grad_i,
                           Mat3& grad_j, SymTensor3& moment_i, SymTensor3& moment_j) {
-        if (ti.bond == tj.bond && ti.bond >= 0) {
+        if (bonded(ti, tj)) {
             // Bonded: eq. 6 with Gray's artificial stress and Monaghan's viscosity.
             SymTensor3 T = ti.stress + tj.stress;
             if (artificial_stress && (ti.tensile | tj.tensile)) {
@@ -216,13 +221,14 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 // eq. 1, for both: v_ji . grad_b W_ba = v_ij . grad_a W_ab
                 const double continuity = v_dot_r * F;
                 bool i_takes = true, j_takes = true;
+                // Without solids, ti (unused) stands in and `solid` is not read.
+                const RateWorkspace::SolidState& tj = Solids ? solid[j] : ti;
                 if constexpr (Solids) {
                     // Two solid particles that are not bonded (two bodies, or a broken bond)
                     // and move apart: the opening gap relieves compression but puts neither
                     // in tension, as the faces of a crack or two separating bodies.
-                    const RateWorkspace::SolidState& tj = solid[j];
                     if (tension_free_separation && continuity < 0 && !(ti.fluid | tj.fluid) &&
-                        (ti.bond != tj.bond || ti.bond < 0)) {
+                        !bonded(ti, tj)) {
                         i_takes = si.rho > p.rest_density[i];
                         j_takes = sj.rho > p.rest_density[j];
                     }
@@ -238,7 +244,6 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                     drho[j] -= si.m / si.rho * d;
                 }
                 if constexpr (Solids) {
-                    const RateWorkspace::SolidState& tj = solid[j];
                     if (!(ti.fluid & tj.fluid)) {
                         solid_pair(ti, tj, si, sj, static_cast<std::uint32_t>(i), j, r, r2, F, vij,
                                    v_dot_r, a_i, a[j], grad_i, grad[j], moment_i,
