@@ -149,8 +149,7 @@ void expect_body_zero_removed(Simulation& sim) {
 }
 }  // namespace
 
-TEST(Simulation, SolidParticlesThatLeaveTheDomainAreRemovedNotAFailure) {
-    const char* text = R"(
+const char* const escape_scene = R"(
 [scene]
 name = "escape"
 [simulation]
@@ -172,8 +171,31 @@ name = "staying"
 material = "gel"
 region = { shape = "sphere", center = [-0.006, 0, 0], radius = 0.002 }
 )";
-    Simulation sim(load_scene_text(text, "escape.toml", "."));
+
+TEST(Simulation, SolidParticlesThatLeaveTheDomainAreRemovedNotAFailure) {
+    Simulation sim(load_scene_text(escape_scene, "escape.toml", "."));
     expect_body_zero_removed(sim);
+}
+
+// The count of removed particles is part of the checkpoint: a run resumed after some left
+// reports the same total as one that was never stopped.
+TEST(Simulation, ResumedRunKeepsItsCountOfRemovedParticles) {
+    const auto file = std::filesystem::temp_directory_path() / "bolus_sim_removed_ckpt.bin";
+    Simulation first(load_scene_text(escape_scene, "escape.toml", "."));
+    while (first.removed_particles() == 0) first.step();
+    while (first.time() < 0.009) first.step();
+    const std::size_t removed_before = first.removed_particles();
+    save_checkpoint(file, first.particles(), first.checkpoint_state());
+    first.request_rebuild();
+    while (first.time() < 0.015) first.step();
+
+    Simulation resumed(load_scene_text(escape_scene, "escape.toml", "."));
+    resumed.restore(load_checkpoint(file, resumed.particles()));
+    EXPECT_EQ(resumed.removed_particles(), removed_before);
+    while (resumed.time() < 0.015) resumed.step();
+    EXPECT_EQ(resumed.removed_particles(), first.removed_particles());
+    EXPECT_EQ(resumed.particles().size(), first.particles().size());
+    std::filesystem::remove(file);
 }
 
 // A drop thrown out of the domain: with remove_escaped_fluid its particles are removed and

@@ -933,7 +933,8 @@ nlohmann::json Simulation::checkpoint_state() const {
             {"dt", dt_},
             {"step", step_},
             {"rebuilds", rebuilds_},
-            {"wall_work", wall_work_}};
+            {"wall_work", wall_work_},
+            {"removed_particles", removed_particles_}};
 }
 
 void Simulation::restore(const nlohmann::json& state) {
@@ -942,6 +943,8 @@ void Simulation::restore(const nlohmann::json& state) {
     step_ = state.at("step").get<long long>();
     rebuilds_ = state.at("rebuilds").get<std::size_t>();
     if (state.contains("wall_work")) wall_work_ = state.at("wall_work").get<std::vector<double>>();
+    if (state.contains("removed_particles"))
+        removed_particles_ = state.at("removed_particles").get<std::size_t>();
     walls_.move_all_vertices(time_);
     rebuild_requested_ = true;
 }
