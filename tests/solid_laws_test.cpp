@@ -15,11 +15,13 @@
 #include "bolus/core/mat3.hpp"
 #include "bolus/core/sym_tensor3.hpp"
 #include "bolus/core/vec3.hpp"
+#include "bolus/kernels/cubic_spline.hpp"
 #include "bolus/physics/solid/artificial_stress.hpp"
 #include "bolus/physics/solid/artificial_viscosity.hpp"
 #include "bolus/physics/solid/damage.hpp"
 #include "bolus/physics/solid/elastic.hpp"
 #include "bolus/physics/solid/flaws.hpp"
+#include "bolus/physics/solid/gradient_correction.hpp"
 #include "bolus/physics/solid/plasticity.hpp"
 
 using namespace bolus;
@@ -708,4 +710,111 @@ TEST(ArtificialViscosity, SignAndValue) {
     // The beta term alone is still positive.
     EXPECT_GT(monaghan_viscosity(-1e-3, 1e-4, 1e-8, 0.01, 50, 1000, ArtificialViscosity{0.0, 2.0}),
               0.0);
+}
+
+namespace {
+// A cube of 8^3 particles on a lattice (dx = 1, h = 1.3, cubic spline, unit volumes) and, for
+// every particle, the sums G = -sum_b V_b v_ab (x) grad W and M = sum_b V_b x_ba (x) grad W of
+// the velocity field v(x) = A x.
+struct LatticeSums {
+    std::vector<Mat3> G;
+    std::vector<SymTensor3> M;
+};
+LatticeSums lattice_sums(const Mat3& A) {
+    const CubicSpline kernel(1.3);
+    std::vector<Vec3> x;
+    for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j)
+            for (int k = 0; k < 8; ++k) x.push_back({double(i), double(j), double(k)});
+    LatticeSums s;
+    for (const Vec3& xa : x) {
+        Mat3 G{};
+        SymTensor3 M{};
+        for (const Vec3& xb : x) {
+            const Vec3 r = xa - xb;
+            const double d = norm(r);
+            if (d == 0 || d >= kernel.support()) continue;
+            const double F = kernel.gradient_factor(d);  // grad_a W = r F
+            const Vec3 vab = A * xa - A * xb;
+            for (int p = 0; p < 3; ++p)
+                for (int q = 0; q < 3; ++q) G(p, q) -= vab[p] * r[q] * F;
+            M += -F * SymTensor3{r.x * r.x, r.y * r.y, r.z * r.z, r.x * r.y, r.x * r.z, r.y * r.z};
+        }
+        s.G.push_back(G);
+        s.M.push_back(M);
+    }
+    return s;
+}
+double max_abs(const Mat3& a) {
+    double m = 0;
+    for (int p = 0; p < 3; ++p)
+        for (int q = 0; q < 3; ++q) m = std::max(m, std::abs(a(p, q)));
+    return m;
+}
+}  // namespace
+
+// Wherever every principal value of M is above the floor the correction is exact for a linear
+// field, at the block's faces, edges and corners too; that includes particles whose det M is
+// below 0.05, which a determinant test would have left uncorrected.
+TEST(GradientCorrection, ExactForLinearFieldsWhereverMIsWellPosed) {
+    const Mat3 A{{{0.3, -1.2, 0.5}, {0.7, -0.1, 0.9}, {-0.4, 0.8, 0.2}}};
+    const LatticeSums s = lattice_sums(A);
+    int exact = 0, small_det = 0;
+    for (std::size_t a = 0; a < s.G.size(); ++a) {
+        const Principal p = principal(s.M[a]);
+        if (p.value[0] <= gradient_correction_floor) continue;
+        EXPECT_LT(max_abs(corrected_gradient(s.G[a], s.M[a]) - A), 1e-7) << "particle " << a;
+        ++exact;
+        const Mat3 m = to_mat3(s.M[a]);
+        const double det = m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
+                           m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
+                           m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
+        small_det += det < 0.05;
+    }
+    EXPECT_GT(exact, 400);  // the interior (216) and most of the surface
+    EXPECT_GT(small_det, 0);
+}
+
+// A rigid rotation v = omega x x reads as strain in the plain sums at the block's corners;
+// corrected, the strain rate is gone everywhere and the spin is kept.
+TEST(GradientCorrection, RigidRotationReadsAsNoStrain) {
+    const Mat3 Omega{{{0, -2, 1}, {2, 0, -0.5}, {-1, 0.5, 0}}};  // v = Omega x
+    const LatticeSums s = lattice_sums(Omega);
+    double worst_plain = 0, worst_corrected = 0;
+    for (std::size_t a = 0; a < s.G.size(); ++a) {
+        const Mat3 L = corrected_gradient(s.G[a], s.M[a]);
+        worst_plain = std::max(worst_plain, max_abs(0.5 * (s.G[a] + transpose(s.G[a]))));
+        worst_corrected = std::max(worst_corrected, max_abs(0.5 * (L + transpose(L))));
+        EXPECT_LT(max_abs(0.5 * (L - transpose(L)) - Omega), 1e-7);
+    }
+    EXPECT_GT(worst_plain, 0.2);
+    EXPECT_LT(worst_corrected, 1e-7);
+}
+
+// A single layer of particles: M has no z part (a principal value of 0, under the floor). The
+// in-plane columns of the gradient are still exact, the out-of-plane one stays 0 and nothing
+// is amplified.
+TEST(GradientCorrection, SheetKeepsItsInPlaneGradientExact) {
+    const CubicSpline kernel(1.3);
+    const Mat3 A{{{0.3, -1.2, 0.5}, {0.7, -0.1, 0.9}, {-0.4, 0.8, 0.2}}};
+    const Vec3 xa{3, 4, 0};
+    Mat3 G{};
+    SymTensor3 M{};
+    for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j) {
+            const Vec3 r = xa - Vec3{double(i), double(j), 0};
+            const double d = norm(r);
+            if (d == 0 || d >= kernel.support()) continue;
+            const double F = kernel.gradient_factor(d);
+            const Vec3 vab = A * r;
+            for (int p = 0; p < 3; ++p)
+                for (int q = 0; q < 3; ++q) G(p, q) -= vab[p] * r[q] * F;
+            M += -F * SymTensor3{r.x * r.x, r.y * r.y, 0, r.x * r.y, 0, 0};
+        }
+    const Mat3 L = corrected_gradient(G, M);
+    for (int p = 0; p < 3; ++p) {
+        EXPECT_NEAR(L(p, 0), A(p, 0), 1e-7);
+        EXPECT_NEAR(L(p, 1), A(p, 1), 1e-7);
+        EXPECT_EQ(L(p, 2), 0.0);
+    }
 }

@@ -10,6 +10,7 @@
 #include "bolus/physics/fluid_pair.hpp"
 #include "bolus/physics/solid/damage.hpp"
 #include "bolus/physics/solid/elastic.hpp"
+#include "bolus/physics/solid/gradient_correction.hpp"
 
 namespace bolus {
 namespace {
@@ -17,24 +18,6 @@ namespace {
 struct Flags {
     bool periodic, diffusion, xsph, solids;
 };
-
-// grad v M^{-1}: the velocity gradient made exact for linear fields (Randles & Libersky 1996;
-// Bonet & Lok 1999), M = sum_b V_b (x_b - x_a) (x) grad_a W_ab, which is I inside a full
-// kernel and falls short of it at a free surface. A particle with too few neighbours for an
-// invertible M (det below 0.05) keeps the plain sum.
-Mat3 corrected_gradient(const Mat3& g, const SymTensor3& M) {
-    const double c00 = M.yy * M.zz - M.yz * M.yz, c01 = M.xz * M.yz - M.xy * M.zz,
-                 c02 = M.xy * M.yz - M.xz * M.yy, c11 = M.xx * M.zz - M.xz * M.xz,
-                 c12 = M.xy * M.xz - M.xx * M.yz, c22 = M.xx * M.yy - M.xy * M.xy;
-    const double det = M.xx * c00 + M.xy * c01 + M.xz * c02;
-    if (!(det > 0.05)) return g;
-    const double inv = 1 / det;
-    Mat3 m_inverse;
-    m_inverse(0, 0) = c00 * inv, m_inverse(0, 1) = m_inverse(1, 0) = c01 * inv;
-    m_inverse(0, 2) = m_inverse(2, 0) = c02 * inv, m_inverse(1, 1) = c11 * inv;
-    m_inverse(1, 2) = m_inverse(2, 1) = c12 * inv, m_inverse(2, 2) = c22 * inv;
-    return g * m_inverse;
-}
 
 // The per-particle part of the solid pair terms, once per evaluation: sigma / rho^2 with the
 // damaged tensile part removed, Gray's R, the contact pressure and the bond key.

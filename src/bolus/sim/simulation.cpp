@@ -929,12 +929,9 @@ std::size_t Simulation::bytes_per_particle() const {
 }
 
 nlohmann::json Simulation::checkpoint_state() const {
-    return {{"time", time_},
-            {"dt", dt_},
-            {"step", step_},
-            {"rebuilds", rebuilds_},
-            {"wall_work", wall_work_},
-            {"removed_particles", removed_particles_}};
+    return {{"time", time_},           {"dt", dt_},
+            {"step", step_},           {"rebuilds", rebuilds_},
+            {"wall_work", wall_work_}, {"removed_particles", removed_particles_}};
 }
 
 void Simulation::restore(const nlohmann::json& state) {
