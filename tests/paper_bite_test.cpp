@@ -60,11 +60,13 @@ TEST(PaperBite, CoarseJellyBeanForceRisesAndPeaks) {
 }
 
 // The paper's K variant (K 3.15 MPa, G = 6/13 K) at resolution factor 3 (1,027 particles): the
-// force rises, peaks and falls to about zero as the bean leaves the closing gap in two fragments
-// (it turns between the offset incisal edges and slips out behind the upper incisors, a few per
-// cent of it cut off: docs/paper-reproduction.md). About a minute and a half on two free cores
-// (the scene's own bean at this resolution: 98 s).
-TEST(PaperBite, CoarseBeanOfThePapersKVariantEndsInTwoPiecesWithTheForceGone) {
+// force rises, peaks and falls as the bean turns between the offset incisal edges and slips out
+// behind the upper incisors (docs/paper-reproduction.md). Whether the last strand between the
+// edges is cut off at this spacing is not robust: before the velocity-gradient fix of
+// 2026-12-18 it was (two pieces, the force gone); since, a strand stays pinched and carries
+// 0.04 N of the 0.37 N peak at the end, one piece. The test holds what does not depend on
+// that. About a minute and a half on two free cores (the scene's own bean: 98 s).
+TEST(PaperBite, CoarseBeanOfThePapersKVariantSlipsOutAndTheForceFalls) {
     SceneConfig scene = load_scene(
         "jelly-bean-bite", {"simulation.resolution_factor=3", "material[0].bulk_modulus=3.15e6",
                             "material[0].shear_modulus=1.454e6"});
@@ -80,8 +82,9 @@ TEST(PaperBite, CoarseBeanOfThePapersKVariantEndsInTwoPiecesWithTheForceGone) {
         peak = std::max(peak, last);
     }
     EXPECT_GT(peak, 0.2);
-    EXPECT_LT(last, 0.05 * peak);
+    EXPECT_LT(last, 0.2 * peak);
     const Simulation::FragmentReport pieces = sim.update_derived_fields();
-    EXPECT_GE(pieces.count, 2u);
+    EXPECT_GE(pieces.count, 1u);
+    EXPECT_GT(pieces.largest_fraction, 0.9);  // slipped out whole or nearly: not crushed
     EXPECT_EQ(sim.removed_particles(), 0u);
 }

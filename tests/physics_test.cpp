@@ -58,6 +58,24 @@ TEST(WallPenalty, PotentialIsTheIntegralOfTheForce) {
     EXPECT_EQ(int_pow(1.5, 12), std::pow(1.5, 12));
 }
 
+TEST(WallPenalty, StiffnessIsTheSlopeOfTheForce) {
+    // -dR/dd by central differences between the cap and r0; 0 where R is held or out of range;
+    // at r0 it is the spring of the fixed time-step limit, D (p1 - p2) / r0^2.
+    const PenaltyParams p{2.0, 0.01, 12, 4};
+    for (double d = 0.0076; d < 0.0099; d += 0.00013) {
+        const double e = 1e-8;
+        const double slope =
+            (penalty_acceleration(d - e, p) - penalty_acceleration(d + e, p)) / (2 * e);
+        EXPECT_NEAR(penalty_value(d, p).stiffness, slope, 1e-5 * slope) << d;
+    }
+    EXPECT_NEAR(penalty_value(0.01 - 1e-12, p).stiffness, 2.0 * 8 / (0.01 * 0.01), 1e-3);
+    EXPECT_EQ(penalty_value(0.007, p).stiffness, 0.0);
+    EXPECT_EQ(penalty_value(-0.002, p).stiffness, 0.0);
+    EXPECT_EQ(penalty_value(0.011, p).stiffness, 0.0);
+    // 29 times stiffer at 0.81 r0 than at r0: why a pinched particle needs its own step.
+    EXPECT_GT(penalty_value(0.0081, p).stiffness, 25 * 2.0 * 8 / (0.01 * 0.01));
+}
+
 TEST(WallPenalty, TangentialWeightSumsToOneOverAPlane) {
     // Samples on a square grid of spacing ds, each standing for ds^2: the weights sum to ~1.
     for (double ds : {0.3, 0.5, 0.8}) {

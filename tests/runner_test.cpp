@@ -147,3 +147,44 @@ TEST(Runner, SolidSceneResumesBitwiseAndReportsSolidProbes) {
     fs::remove_all(whole.out_dir);
     fs::remove_all(part.out_dir);
 }
+
+// A run that loses most of its particles out of the domain finishes, but says so: a warning in
+// summary.json (and on stderr). Here a gel ball flies out and a smaller one stays.
+TEST(Runner, LosingMostParticlesIsAWarningInTheSummary) {
+    const fs::path dir = fresh_dir("most_removed");
+    const fs::path scene = test_files::fresh_dir("runner_most_removed_scene") / "escape.toml";
+    std::ofstream(scene) << R"(
+[scene]
+name = "escape"
+[simulation]
+end_time = 0.015
+output_interval = 0.015
+spacing = 0.001
+gravity = [0, 0, 0]
+domain_min = [-0.01, -0.01, -0.01]
+domain_max = [0.01, 0.01, 0.01]
+[[material]]
+name = "gel"
+bulk_modulus = 1e5
+shear_modulus = 1e4
+[[solid]]
+name = "flying"
+material = "gel"
+initial_velocity = [1, 0, 0]
+region = { shape = "sphere", center = [0.0, 0, 0], radius = 0.003 }
+[[solid]]
+name = "staying"
+material = "gel"
+region = { shape = "sphere", center = [-0.006, 0, 0], radius = 0.002 }
+)";
+    RunOptions options;
+    options.out_dir = dir;
+    options.quiet = true;
+    options.write_frames = false;
+    const RunResult r = run_scene(read_scene_source(scene.string(), {}), options);
+    EXPECT_TRUE(r.finished);
+    const std::string summary = read(dir / "summary.json");
+    EXPECT_NE(summary.find("\"status\": \"finished\""), std::string::npos);
+    EXPECT_NE(summary.find("left the domain and were removed"), std::string::npos) << summary;
+    fs::remove_all(dir);
+}

@@ -106,6 +106,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     const double inverse_w_dx = 1 / kernel.value(dx);
     const bool correct_gradient = s.gradient_correction;
     const bool tension_free_separation = s.tension_free_separation;
+    const double solid_diffusion = s.solid_density_diffusion * s.h;  // delta h
     const double h = s.h;
 
     // A pair with a solid in it (rates.hpp): adds to a_i, a_j and the velocity gradients.
@@ -178,6 +179,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         acc.torque.assign(w.body_count, Vec3{});
         acc.contacts.assign(w.body_count, 0.0);
         acc.contact_force.assign(w.body_count, 0.0);
+        acc.penalty_stiffness = 0;
         Vec3* const a = acc.acceleration.data();
         double* const drho = acc.density_rate.data();
 
@@ -207,6 +209,16 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 // Without solids, ti (unused) stands in and `solid` is not read.
                 const RateWorkspace::SolidState& tj = Solids ? solid[j] : ti;
                 if constexpr (Solids) {
+                    // delta-SPH between bonded solid particles at their sound speed, on the
+                    // density excess rho - rho0 (one body can hold several materials).
+                    if (solid_diffusion > 0 && bonded(ti, tj)) {
+                        const double excess =
+                            (sj.rho - p.rest_density[j]) - (si.rho - p.rest_density[i]);
+                        const double d = -(solid_diffusion * (ti.sound_speed + tj.sound_speed)) *
+                                         excess * r2 * F / (r2 + eta2);
+                        drho_i += sj.m / sj.rho * d;
+                        drho[j] -= si.m / si.rho * d;
+                    }
                     // Two solid particles that are not bonded (two bodies, or a broken bond)
                     // and move apart: the opening gap relieves compression but puts neither
                     // in tension, as the faces of a crack or two separating bodies.
@@ -267,6 +279,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
             std::uint32_t body = UINT32_MAX;
             Vec3 body_force{}, body_moment{};
             bool touching = false;
+            double stiffness_i = 0;  // sum_k w_k (-dR/dd)
             for (const std::uint32_t k : wall_pairs.of(i)) {
                 const Vec3 r =
                     Periodic ? s.box.separation(si.x, w.position[k]) : si.x - w.position[k];
@@ -306,6 +319,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                     const PenaltyValue pv = penalty_value(distance, penalty);
                     a_wall = (pv.acceleration * weight) * away;
                     touches = pv.acceleration != 0 && weight > 0;
+                    stiffness_i += pv.stiffness * weight;
                     // The tangential part of the potential's gradient (wall_penalty.hpp).
                     if (t > 1e-12 * dx) {
                         const Vec3 t_hat = (r - d * nk) / t;
@@ -353,6 +367,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 body_moment += cross(w.position[k], reaction);
             }
             add_reaction(acc, body, body_force, body_moment, touching, w.torque_points);
+            acc.penalty_stiffness = std::max(acc.penalty_stiffness, stiffness_i);
             a[i] += a_i;
             drho[i] += drho_i;
             if constexpr (Solids) {
@@ -397,6 +412,9 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     out.wall_torque.assign(w.body_count, Vec3{});
     out.wall_contacts.assign(w.body_count, 0.0);
     out.wall_contact_force.assign(w.body_count, 0.0);
+    out.penalty_stiffness = 0;
+    for (int t = 0; t < threads; ++t)
+        out.penalty_stiffness = std::max(out.penalty_stiffness, sums[t].penalty_stiffness);
     for (int t = 0; t < threads; ++t)
         for (std::size_t b = 0; b < w.body_count; ++b) {
             out.wall_force[b] += sums[t].force[b];

@@ -82,6 +82,8 @@ struct RateSettings {
     // Solid pairs that are not bonded and move apart lower a density only while it is above
     // rho0 (rates.cpp): no tension across a crack or between two bodies.
     bool tension_free_separation = false;
+    // delta of the density diffusion between bonded solid particles (rates.cpp); 0 off.
+    double solid_density_diffusion = 0;
     bool solid_wall_viscosity = true;  // solid-wall pairs in the artificial viscosity sum
 };
 
@@ -95,6 +97,9 @@ struct Rates {
     // Contact with each wall body: how many particles are within the penalty's range of it,
     // and the sum of the magnitudes of their reactions on it (contact area ~ count dx^2).
     std::vector<double> wall_contacts, wall_contact_force;
+    // The largest over particles of sum_k w_k (-dR/dd)(d_k), the particle's wall-penalty spring
+    // constant per unit mass (1/s^2): the time step must resolve it (physics/wall_penalty.hpp).
+    double penalty_stiffness = 0;
 };
 
 // Buffers evaluate_rates reuses from step to step.
@@ -123,6 +128,7 @@ struct RateWorkspace {
         std::vector<double> density_rate;
         std::vector<Vec3> force, torque;              // per wall body
         std::vector<double> contacts, contact_force;  // per wall body
+        double penalty_stiffness = 0;                 // the largest over its particles
     };
     std::vector<PairState> state;
     std::vector<SolidState> solid;

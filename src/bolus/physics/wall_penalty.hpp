@@ -58,6 +58,7 @@ inline double int_pow(double x, int n) {
 struct PenaltyValue {
     double acceleration;  // R(d), m/s^2
     double potential;     // Phi(d), m^2/s^2
+    double stiffness;     // -dR/dd, 1/s^2: 0 where R is held (d < 3/4 r0) and out of range
 };
 
 // R(d) of the header, m/s^2; zero at and beyond r0.
@@ -81,7 +82,7 @@ inline double penalty_potential(double d, const PenaltyParams& p) {
 }
 
 inline PenaltyValue penalty_value(double d, const PenaltyParams& p) {
-    if (d >= p.range || d <= -0.5 * p.range) return {0, 0};
+    if (d >= p.range || d <= -0.5 * p.range) return {0, 0, 0};
     const double d_cap = 0.75 * p.range;
     const double d_eff = d > d_cap ? d : d_cap;
     const double inv_d = 1 / d_eff;  // the one division
@@ -97,7 +98,8 @@ inline PenaltyValue penalty_value(double d, const PenaltyParams& p) {
     }
     const double R = p.strength * inv_d * (x1 - x2);
     const double phi = p.strength * ((x1 - 1) * (1.0 / p.p1) - (x2 - 1) * (1.0 / p.p2));
-    return {R, d > d_cap ? phi : phi + R * (d_cap - d)};
+    if (d <= d_cap) return {R, phi + R * (d_cap - d), 0};
+    return {R, phi, p.strength * inv_d * inv_d * ((p.p1 + 1) * x1 - (p.p2 + 1) * x2)};
 }
 
 // The tangential weight and its slope together, for a smoothing length whose reciprocal and
@@ -118,7 +120,10 @@ struct TangentialKernel {
     }
 };
 
-// The largest stable step for the penalty spring (omega dt = 0.5).
+// The largest stable step for the penalty spring at d = r0 (omega dt = 0.5). Deeper in, the
+// spring stiffens (-dR/dd rises 29 times from r0 to 0.81 r0), and a particle pinched in a gap
+// narrower than 2 r0 feels two of them: the step rule then also takes the stiffest particle's
+// summed stiffness K, dt <= 1 / sqrt(K) (Rates::penalty_stiffness; Simulation::next_time_step).
 inline double penalty_time_step(const PenaltyParams& p) {
     return 0.5 * p.range / std::sqrt(p.strength * (p.p1 - p.p2));
 }

@@ -337,10 +337,25 @@ class Session {
                              {"moving", w.moving()}});
         nlohmann::json bodies = nlohmann::json::array();
         for (const auto& b : sim_.bodies()) bodies.push_back(b.name);
+        // Removed particles are chips and drops; most of the run's particles gone is a
+        // blow-up spread over several steps (each below the one-step limit), or the food thrown
+        // out of the mouth: the run finishes, but its results after that are not the scene's.
+        nlohmann::json warnings = nlohmann::json::array();
+        const std::size_t removed = sim_.removed_particles();
+        const std::size_t had = sim_.particles().size() + removed;
+        if (removed > 0 && 2 * removed > had) {
+            warnings.push_back(fmt::format(
+                "{} of {} particles ({:.0f} %) left the domain and were removed "
+                "(removed_particles in probes.csv shows when): a blow-up or the food thrown out "
+                "of the domain; the results after that are not the scene's",
+                removed, had, 100.0 * removed / had));
+        }
+        for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w.get<std::string>());
         const nlohmann::json summary = {
             {"bolus_version", BOLUS_VERSION},
             {"status", failure.empty() ? (r.finished ? "finished" : "stopped") : "failed"},
             {"failure", failure},
+            {"warnings", warnings},
             {"scene",
              {{"name", scene_.name},
               {"source", source_.name},

@@ -162,6 +162,7 @@ Simulation::Simulation(SceneConfig scene) : scene_(expand_mouth(std::move(scene)
     settings_.artificial_stress = s.artificial_stress;
     settings_.gradient_correction = s.gradient_correction;
     settings_.tension_free_separation = s.tension_free_separation;
+    settings_.solid_density_diffusion = s.solid_density_diffusion;
     settings_.solid_wall_viscosity = s.wall_viscosity;
     if (has_solids()) {
         for (const SolidMaterial& m : materials_)
@@ -825,6 +826,10 @@ double Simulation::next_time_step() const {
         dt = std::min(dt, scene_.solid_courant * h / c_solid);
     }
     if (walls_.size() > 0) dt = std::min(dt, penalty_time_step());
+    // A particle pressed deep into a wall, or pinched between two faces closer than 2 r0 (a
+    // gap between teeth at a coarse resolution factor), is a stiffer spring than the one the
+    // fixed limit assumes: omega dt <= 1 for the stiffest (physics/wall_penalty.hpp).
+    if (rates_.penalty_stiffness > 0) dt = std::min(dt, 1 / std::sqrt(rates_.penalty_stiffness));
     return dt;
 }
 
