@@ -153,30 +153,8 @@ TEST(Runner, SolidSceneResumesBitwiseAndReportsSolidProbes) {
 TEST(Runner, LosingMostParticlesIsAWarningInTheSummary) {
     const fs::path dir = fresh_dir("most_removed");
     const fs::path scene = test_files::fresh_dir("runner_most_removed_scene") / "escape.toml";
-    std::ofstream(scene) << R"(
-[scene]
-name = "escape"
-[simulation]
-end_time = 0.015
-output_interval = 0.015
-spacing = 0.001
-gravity = [0, 0, 0]
-domain_min = [-0.01, -0.01, -0.01]
-domain_max = [0.01, 0.01, 0.01]
-[[material]]
-name = "gel"
-bulk_modulus = 1e5
-shear_modulus = 1e4
-[[solid]]
-name = "flying"
-material = "gel"
-initial_velocity = [1, 0, 0]
-region = { shape = "sphere", center = [0.0, 0, 0], radius = 0.003 }
-[[solid]]
-name = "staying"
-material = "gel"
-region = { shape = "sphere", center = [-0.006, 0, 0], radius = 0.002 }
-)";
+    std::ofstream(scene) << test_files::escape_scene
+                         << "end_time = 0.015\noutput_interval = 0.015\n";
     RunOptions options;
     options.out_dir = dir;
     options.quiet = true;

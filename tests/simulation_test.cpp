@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <string>
 
+#include "test_files.hpp"
+
 #include "bolus/core/error.hpp"
 #include "bolus/output/checkpoint.hpp"
 #include "bolus/scene/scene_schema.hpp"
@@ -149,28 +151,7 @@ void expect_body_zero_removed(Simulation& sim) {
 }
 }  // namespace
 
-const char* const escape_scene = R"(
-[scene]
-name = "escape"
-[simulation]
-spacing = 0.001
-gravity = [0, 0, 0]
-domain_min = [-0.01, -0.01, -0.01]
-domain_max = [0.01, 0.01, 0.01]
-[[material]]
-name = "gel"
-bulk_modulus = 1e5
-shear_modulus = 1e4
-[[solid]]
-name = "flying"
-material = "gel"
-initial_velocity = [1, 0, 0]
-region = { shape = "sphere", center = [0.0, 0, 0], radius = 0.003 }
-[[solid]]
-name = "staying"
-material = "gel"
-region = { shape = "sphere", center = [-0.006, 0, 0], radius = 0.002 }
-)";
+using test_files::escape_scene;
 
 TEST(Simulation, SolidParticlesThatLeaveTheDomainAreRemovedNotAFailure) {
     Simulation sim(load_scene_text(escape_scene, "escape.toml", "."));
