@@ -59,6 +59,60 @@ inline bool bonded(const RateWorkspace::SolidState& a, const RateWorkspace::Soli
     return a.bond == b.bond && a.bond >= 0;
 }
 
+// Gray's R from the kernel-weighted mean of sigma / rho^2 over the particle and its bonded
+// neighbours (Shepard), instead of its own: the artificial stress then answers the tension a
+// body carries and not a particle-scale checkerboard, which at the paper's coefficient it pumps
+// (docs/validation.md, "A resting solid's stress noise").
+template <SmoothingKernel K>
+void smooth_artificial_stress(const K& kernel, const NeighbourLists& pairs,
+                              const std::vector<RateWorkspace::PairState>& state, double support2,
+                              double coefficient, std::vector<RateWorkspace::SolidState>& solid,
+                              std::vector<SymTensor3>& artificial, RateWorkspace& work) {
+    const std::size_t n = solid.size();
+    const int threads = omp_get_max_threads();
+    work.smoothed_stress.resize(threads);
+    work.smoothing_weight.resize(threads);
+    const double w0 = kernel.value(0.0);
+#pragma omp parallel
+    {
+        const int tid = omp_get_thread_num();
+        std::vector<SymTensor3>& sum = work.smoothed_stress[tid];
+        std::vector<double>& weight = work.smoothing_weight[tid];
+        sum.assign(n, SymTensor3{});
+        weight.assign(n, 0.0);
+#pragma omp for schedule(static)
+        for (long long ii = 0; ii < static_cast<long long>(n); ++ii) {
+            const std::size_t i = static_cast<std::size_t>(ii);
+            const RateWorkspace::SolidState& ti = solid[i];
+            if (!(ti.bond >= 0)) continue;
+            sum[i] += (ti.volume * w0) * ti.stress;
+            weight[i] += ti.volume * w0;
+            for (const std::uint32_t j : pairs.of(i)) {
+                const RateWorkspace::SolidState& tj = solid[j];
+                if (!bonded(ti, tj)) continue;
+                const double r2 = norm2(state[i].x - state[j].x);
+                if (r2 >= support2) continue;
+                const double W = kernel.value(std::sqrt(r2));
+                sum[i] += (tj.volume * W) * tj.stress;
+                weight[i] += tj.volume * W;
+                sum[j] += (ti.volume * W) * ti.stress;
+                weight[j] += ti.volume * W;
+            }
+        }
+    }
+    parallel_for(n, [&](std::size_t i) {
+        if (!(solid[i].bond >= 0)) return;
+        SymTensor3 s{};
+        double w = 0;
+        for (int t = 0; t < threads; ++t) {
+            s += work.smoothed_stress[t][i];
+            w += work.smoothing_weight[t][i];
+        }
+        artificial[i] = artificial_stress((1 / w) * s, coefficient);
+        solid[i].tensile = !(artificial[i] == SymTensor3{});
+    });
+}
+
 // Adds one particle's reaction on wall body `body` to the thread's totals: the torque about
 // the body's torque point p is sum (x_k - p) x F_k = moment - p x force. Values, not
 // references, so the caller's sums stay in registers.
@@ -97,7 +151,13 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     });
     std::vector<RateWorkspace::Accumulator>& sums = work.sums;
     sums.resize(threads);
-    if constexpr (Solids) prepare_solid_state(p, sv, s, work.solid, work.artificial_stress);
+    if constexpr (Solids) {
+        prepare_solid_state(p, sv, s, work.solid, work.artificial_stress);
+        if (s.artificial_stress.coefficient > 0 && s.artificial_stress.smoothed)
+            smooth_artificial_stress(kernel, pairs, state, support2,
+                                     s.artificial_stress.coefficient, work.solid,
+                                     work.artificial_stress, work);
+    }
     const RateWorkspace::SolidState* const solid = work.solid.data();
     const SymTensor3* const artificial = work.artificial_stress.data();
     const ArtificialViscosity av = s.artificial_viscosity;

@@ -133,6 +133,9 @@ struct RateWorkspace {
     std::vector<PairState> state;
     std::vector<SolidState> solid;
     std::vector<SymTensor3> artificial_stress;  // Gray's R_a, read only for tensile particles
+    // Per thread, with ArtificialStress::smoothed: the weighted sums of sigma / rho^2 and weights.
+    std::vector<std::vector<SymTensor3>> smoothed_stress;
+    std::vector<std::vector<double>> smoothing_weight;
     std::vector<Accumulator> sums;
 };
 

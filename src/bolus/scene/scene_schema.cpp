@@ -805,6 +805,13 @@ Table build_scene_schema() {
                    .at_least(1)
                    .at_most(16)
                    .describe("The exponent n of the artificial stress factor (W(r) / W(dx))^n."));
+    add(solid, s::boolean("artificial_stress_smoothed")
+                   .with_default(d.artificial_stress.smoothed)
+                   .describe("Build each particle's artificial stress R from the kernel-weighted "
+                             "mean stress of it and its bonded neighbours, not from its own: at "
+                             "the paper's 0.3 Gray's form pumps a particle-scale checkerboard of "
+                             "pressure in a resting solid (docs/validation.md); the mean answers "
+                             "only the tension the body carries. false is Gray's form."));
     add(solid, s::number("courant")
                    .with_default(d.solid_courant)
                    .with_unit("1")
@@ -989,7 +996,8 @@ class Converter {
         c.artificial_viscosity = {sn.number("artificial_viscosity_alpha"),
                                   sn.number("artificial_viscosity_beta")};
         c.artificial_stress = {sn.number("artificial_stress"),
-                               static_cast<int>(sn.integer("artificial_stress_exponent"))};
+                               static_cast<int>(sn.integer("artificial_stress_exponent")),
+                               sn.boolean("artificial_stress_smoothed")};
         c.solid_courant = sn.number("courant");
         c.gradient_correction = sn.boolean("gradient_correction");
         c.tension_free_separation = sn.boolean("tension_free_separation");

@@ -16,6 +16,9 @@ namespace bolus {
 struct ArtificialStress {
     double coefficient = 0.3;  // epsilon; 0 switches it off
     int exponent = 4;          // n
+    // R_a from the Shepard mean of sigma / rho^2 over a and its bonded neighbours, not from
+    // sigma_a alone (physics/rates.cpp); false is Gray's form.
+    bool smoothed = false;
 };
 
 // R_a from sigma_a / rho_a^2.
