@@ -65,14 +65,16 @@ inline bool bonded(const RateWorkspace::SolidState& a, const RateWorkspace::Soli
 // (docs/validation.md, "A resting solid's stress noise").
 template <SmoothingKernel K>
 void smooth_artificial_stress(const K& kernel, const NeighbourLists& pairs,
-                              const std::vector<RateWorkspace::PairState>& state, double support2,
-                              double coefficient, std::vector<RateWorkspace::SolidState>& solid,
+                              const std::vector<RateWorkspace::PairState>& state,
+                              const PeriodicBox& box, double support2, double coefficient,
+                              std::vector<RateWorkspace::SolidState>& solid,
                               std::vector<SymTensor3>& artificial, RateWorkspace& work) {
     const std::size_t n = solid.size();
     const int threads = omp_get_max_threads();
     work.smoothed_stress.resize(threads);
     work.smoothing_weight.resize(threads);
     const double w0 = kernel.value(0.0);
+    const bool periodic = box.any();
 #pragma omp parallel
     {
         const int tid = omp_get_thread_num();
@@ -90,7 +92,9 @@ void smooth_artificial_stress(const K& kernel, const NeighbourLists& pairs,
             for (const std::uint32_t j : pairs.of(i)) {
                 const RateWorkspace::SolidState& tj = solid[j];
                 if (!bonded(ti, tj)) continue;
-                const double r2 = norm2(state[i].x - state[j].x);
+                const Vec3 r =
+                    periodic ? box.separation(state[i].x, state[j].x) : state[i].x - state[j].x;
+                const double r2 = norm2(r);
                 if (r2 >= support2) continue;
                 const double W = kernel.value(std::sqrt(r2));
                 sum[i] += (tj.volume * W) * tj.stress;
@@ -154,7 +158,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     if constexpr (Solids) {
         prepare_solid_state(p, sv, s, work.solid, work.artificial_stress);
         if (s.artificial_stress.coefficient > 0 && s.artificial_stress.smoothed)
-            smooth_artificial_stress(kernel, pairs, state, support2,
+            smooth_artificial_stress(kernel, pairs, state, s.box, support2,
                                      s.artificial_stress.coefficient, work.solid,
                                      work.artificial_stress, work);
     }
