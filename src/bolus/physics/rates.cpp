@@ -43,8 +43,10 @@ void prepare_solid_state(const ParticleView& p, const SolidView& sv, const RateS
             const SymTensor3 sigma =
                 total_stress(p.pressure[i], symmetric_part(sv.deviatoric_stress[i]));
             st.stress = inv_rho2 * damaged_stress(sigma, D);
-            artificial[i] = artificial_stress(st.stress, s.artificial_stress.coefficient);
-            st.tensile = !(artificial[i] == SymTensor3{});
+            if (!s.artificial_stress.smoothed) {  // else from the neighbourhood's mean, below
+                artificial[i] = artificial_stress(st.stress, s.artificial_stress.coefficient);
+                st.tensile = !(artificial[i] == SymTensor3{});
+            }
             st.contact = std::max(p.pressure[i], 0.0) * inv_rho2;
             st.bond = D < 1 ? sv.body[i] : -2;
             st.fluid = 0;
