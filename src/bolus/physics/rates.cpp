@@ -172,7 +172,6 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     const double inverse_w_dx = 1 / kernel.value(dx);
     const bool correct_gradient = s.gradient_correction;
     const bool tension_free_separation = s.tension_free_separation;
-    const double solid_diffusion = s.solid_density_diffusion * s.h;  // delta h
     const double h = s.h;
 
     // A pair with a solid in it (rates.hpp): adds to a_i, a_j and the velocity gradients.
@@ -275,16 +274,6 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 // Without solids, ti (unused) stands in and `solid` is not read.
                 const RateWorkspace::SolidState& tj = Solids ? solid[j] : ti;
                 if constexpr (Solids) {
-                    // delta-SPH between bonded solid particles at their sound speed, on the
-                    // density excess rho - rho0 (one body can hold several materials).
-                    if (solid_diffusion > 0 && bonded(ti, tj)) {
-                        const double excess =
-                            (sj.rho - p.rest_density[j]) - (si.rho - p.rest_density[i]);
-                        const double d = -(solid_diffusion * (ti.sound_speed + tj.sound_speed)) *
-                                         excess * r2 * F / (r2 + eta2);
-                        drho_i += sj.m / sj.rho * d;
-                        drho[j] -= si.m / si.rho * d;
-                    }
                     // Two solid particles that are not bonded (two bodies, or a broken bond)
                     // and move apart: the opening gap relieves compression but puts neither
                     // in tension, as the faces of a crack or two separating bodies.

@@ -82,8 +82,6 @@ struct RateSettings {
     // Solid pairs that are not bonded and move apart lower a density only while it is above
     // rho0 (rates.cpp): no tension across a crack or between two bodies.
     bool tension_free_separation = false;
-    // delta of the density diffusion between bonded solid particles (rates.cpp); 0 off.
-    double solid_density_diffusion = 0;
     bool solid_wall_viscosity = true;  // solid-wall pairs in the artificial viscosity sum
 };
 

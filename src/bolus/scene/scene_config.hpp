@@ -222,7 +222,6 @@ struct SceneConfig {
     double solid_courant = 0.5;            // eq. 13's factor
     bool gradient_correction = true;       // the velocity gradient made exact for linear fields
     bool tension_free_separation = false;  // opening gaps relieve, never pull (rates.hpp)
-    double solid_density_diffusion = 0;    // delta-SPH between bonded solid particles; 0 off
     bool wall_viscosity = true;            // solid-wall pairs in the artificial viscosity (paper)
     double solid_min_density_ratio = 0.5;  // solid densities kept above this times rho0; 0 off
     int fragment_min_particles = 5;

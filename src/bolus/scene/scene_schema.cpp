@@ -839,14 +839,6 @@ Table build_scene_schema() {
                              "for linear fields (Randles & Libersky 1996): without it a free "
                              "surface is too soft (a compressed cylinder's stiffness is 0.93 E "
                              "instead of 1.01 E); false gives the paper's plain sums."));
-    add(solid, s::number("density_diffusion")
-                   .with_default(d.solid_density_diffusion)
-                   .with_unit("1")
-                   .at_least(0)
-                   .describe("delta of a density diffusion (Antuono et al. 2010's delta-SPH "
-                             "term, at the material's sound speed) between bonded particles of "
-                             "a solid: it damps the particle-scale checkerboard of pressure that "
-                             "no SPH force sees. 0 is off, the paper's eq. 1."));
     add(solid, s::boolean("tension_free_separation")
                    .with_default(d.tension_free_separation)
                    .describe("Two solid particles that are not bonded (two bodies, or the two "
@@ -1001,7 +993,6 @@ class Converter {
         c.solid_courant = sn.number("courant");
         c.gradient_correction = sn.boolean("gradient_correction");
         c.tension_free_separation = sn.boolean("tension_free_separation");
-        c.solid_density_diffusion = sn.number("density_diffusion");
         c.wall_viscosity = sn.boolean("wall_viscosity");
         c.solid_min_density_ratio = sn.number("min_density_ratio");
         c.fragment_min_particles = static_cast<int>(sn.integer("fragment_min_particles"));

@@ -162,7 +162,6 @@ Simulation::Simulation(SceneConfig scene) : scene_(expand_mouth(std::move(scene)
     settings_.artificial_stress = s.artificial_stress;
     settings_.gradient_correction = s.gradient_correction;
     settings_.tension_free_separation = s.tension_free_separation;
-    settings_.solid_density_diffusion = s.solid_density_diffusion;
     settings_.solid_wall_viscosity = s.wall_viscosity;
     if (has_solids()) {
         for (const SolidMaterial& m : materials_)
