@@ -92,6 +92,37 @@ TEST(Runner, ResumedRunMatchesUninterruptedBitwise) {
     fs::remove_all(part.out_dir);
 }
 
+TEST(Runner, AStopRequestWritesACheckpointAndTheRunResumesBitwise) {
+    // What SIGINT and SIGTERM do during a run (their handler calls request_stop): the run
+    // stops after its step, checkpoints, says "interrupted", and resumes to the same end.
+    const SceneSource source = read_scene_source(
+        "hydrostatic", {"simulation.spacing=0.02", "simulation.output_interval=0.005"});
+    RunOptions whole;
+    whole.out_dir = fresh_dir("whole_uninterrupted");
+    whole.quiet = true;
+    whole.end_time = 0.02;
+    run_scene(source, whole);
+
+    RunOptions part = whole;
+    part.out_dir = fresh_dir("interrupted");
+    request_stop();  // made before the run: it stops after its first step
+    const RunResult stopped = run_scene(source, part);
+    EXPECT_TRUE(stopped.interrupted);
+    EXPECT_FALSE(stopped.finished);
+    EXPECT_EQ(stopped.steps, 1);
+    EXPECT_TRUE(fs::exists(part.out_dir / "checkpoints" / "step_000000000001.bin"));
+    EXPECT_NE(read(part.out_dir / "summary.json").find("\"status\": \"interrupted\""),
+              std::string::npos);
+    RunOptions rest;
+    rest.quiet = true;
+    const RunResult resumed = resume_run(part.out_dir, rest);
+    EXPECT_TRUE(resumed.finished);
+    EXPECT_FALSE(resumed.interrupted);  // the request was used up
+    EXPECT_EQ(read(whole.out_dir / "probes.csv"), read(part.out_dir / "probes.csv"));
+    fs::remove_all(whole.out_dir);
+    fs::remove_all(part.out_dir);
+}
+
 TEST(Runner, UnknownSceneListsTheBuiltins) {
     try {
         read_scene_source("no-such-scene", {});

@@ -3,6 +3,7 @@
 // QuickValidation runs in the default suite.
 #include <gtest/gtest.h>
 
+#include "bolus/core/error.hpp"
 #include "bolus/validation/validation.hpp"
 #include "validation_expect.hpp"
 
@@ -46,4 +47,19 @@ TEST(QuickValidation, OpenPlateHitFastDoesNotLeak) {
 }
 TEST(QuickValidation, MassConservedExactly) {
     expect_passes(validate_mass_conservation(CaseSize::quick));
+}
+
+TEST(Validation, ACaseThatBlowsUpIsOneFailedResultAndTheOthersStillRun) {
+    const auto blown = guarded_cases("tank", []() -> std::vector<CaseResult> {
+        throw NumericalError("particle 7 left the domain");
+    });
+    ASSERT_EQ(blown.size(), 1u);
+    EXPECT_FALSE(blown[0].passed());
+    EXPECT_EQ(blown[0].name, "tank");
+    EXPECT_NE(blown[0].detail.find("particle 7 left the domain"), std::string::npos);
+    const auto fine = guarded_cases("tank", [] {
+        return std::vector<CaseResult>{{"tank", "error", 1, 2, "%", ""}};
+    });
+    ASSERT_EQ(fine.size(), 1u);
+    EXPECT_TRUE(fine[0].passed());
 }

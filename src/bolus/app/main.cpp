@@ -55,6 +55,13 @@ int run_command(const std::string& scene, const std::string& resume, bolus::RunO
         if (write_report) write_run_report(run_dir, options.quiet);
         throw;
     }
+    if (result.interrupted) {
+        fmt::print(stderr,
+                   "\ninterrupted at t = {:.6g} s after {} steps; a checkpoint was written. "
+                   "Continue with: bolus run --resume {}\n",
+                   result.simulated_time, result.steps, run_dir.string());
+        return 130;  // 128 + SIGINT, as a shell reports an interrupted command
+    }
     if (!options.quiet)
         fmt::print(
             stderr,

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -27,6 +29,32 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+std::atomic<bool> stop_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free);  // so a signal handler may set it
+
+extern "C" void on_stop_signal(int) {
+    request_stop();
+}
+
+// SIGINT and SIGTERM ask the run to stop (request_stop) while it lives; the handlers that were
+// there before come back after it.
+class StopSignals {
+  public:
+    StopSignals()
+        : interrupt_(std::signal(SIGINT, on_stop_signal)),
+          terminate_(std::signal(SIGTERM, on_stop_signal)) {}
+    ~StopSignals() {
+        std::signal(SIGINT, interrupt_ == SIG_ERR ? SIG_DFL : interrupt_);
+        std::signal(SIGTERM, terminate_ == SIG_ERR ? SIG_DFL : terminate_);
+    }
+    StopSignals(const StopSignals&) = delete;
+    StopSignals& operator=(const StopSignals&) = delete;
+
+  private:
+    void (*interrupt_)(int);
+    void (*terminate_)(int);
+};
 
 // The groups whose solid statistics probes.csv reports: each solid body, then each region.
 std::vector<StatGroup> stat_groups(const Simulation& sim) {
@@ -189,11 +217,16 @@ class Session {
         if (sim_.step_count() == 0 && sim_.time() == 0) write_output();
         RunResult result;
         result.particles = sim_.particles().size();
+        const StopSignals signals;
         try {
             while (sim_.time() < end_time_ - 1e-12 * end_time_) {
                 if (options_.stop_after_steps >= 0 &&
                     sim_.step_count() - first_step >= options_.stop_after_steps)
                     break;
+                if (sim_.step_count() > first_step && stop_requested.exchange(false)) {
+                    result.interrupted = true;
+                    break;
+                }
                 sim_.step();
                 if (sim_.time() >= next_output_ - 1e-12)
                     write_output();
@@ -207,7 +240,7 @@ class Session {
             throw;
         }
         result.finished = sim_.time() >= end_time_ - 1e-12 * end_time_;
-        if (result.finished) write_checkpoint();
+        if (result.finished || result.interrupted) write_checkpoint();
         progress(start, true);
         finish(start, first_step, result, "");
         return result;
@@ -353,7 +386,10 @@ class Session {
         for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w.get<std::string>());
         const nlohmann::json summary = {
             {"bolus_version", BOLUS_VERSION},
-            {"status", failure.empty() ? (r.finished ? "finished" : "stopped") : "failed"},
+            {"status", !failure.empty() ? "failed"
+                       : r.finished     ? "finished"
+                       : r.interrupted  ? "interrupted"
+                                        : "stopped"},
             {"failure", failure},
             {"warnings", warnings},
             {"scene",
@@ -404,6 +440,10 @@ class Session {
 };
 
 }  // namespace
+
+void request_stop() noexcept {
+    stop_requested.store(true);
+}
 
 RunResult run_scene(const SceneSource& source, const RunOptions& options) {
     Session session(source, options, false);

@@ -40,8 +40,14 @@ struct RunResult {
     double wall_seconds = 0;
     double particle_steps_per_second = 0;
     std::size_t particles = 0;
-    bool finished = false;  // reached end_time
+    bool finished = false;     // reached end_time
+    bool interrupted = false;  // stopped by SIGINT or SIGTERM (request_stop), checkpoint written
 };
+
+// Asks a running run to stop after its current step, write a checkpoint and return with
+// `interrupted` set (what SIGINT and SIGTERM do during a run; safe in a signal handler). A
+// request made between runs stops the next one after its first step.
+void request_stop() noexcept;
 
 // Runs a scene from its start. Throws InputError (bad scene) or NumericalError (the run broke
 // down; outputs up to then stay).

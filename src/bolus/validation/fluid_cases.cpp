@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
+#include <utility>
 
 #include "bolus/core/error.hpp"
 #include "bolus/sim/simulation.hpp"
@@ -441,16 +443,33 @@ std::filesystem::path shared_validation_dir() {
     return std::filesystem::path(BOLUS_SOURCE_DIR) / ".." / "shared" / "validation";
 }
 
+std::vector<CaseResult> guarded_cases(const std::string& name,
+                                      const std::function<std::vector<CaseResult>()>& run_cases) {
+    try {
+        return run_cases();
+    } catch (const NumericalError& e) {
+        return {{name, "runs to its end", std::numeric_limits<double>::infinity(), 0, "",
+                 fmt::format("numerical failure: {}", e.what())}};
+    }
+}
+
 std::vector<CaseResult> run_validation(const std::string& group, bool full,
                                        const std::filesystem::path& /*out_dir*/) {
     const CaseSize size = full ? CaseSize::full : CaseSize::quick;
     if (group == "fluid") {
-        std::vector<CaseResult> results = validate_hydrostatic(size);
-        for (auto&& r :
-             {validate_dam_break(size, shared_validation_dir()), validate_poiseuille(size),
-              validate_couette(size), validate_paddle_leak(size), validate_open_wall_impact(size),
-              validate_mass_conservation(size)})
-            results.push_back(r);
+        using Case = std::pair<const char*, std::function<CaseResult()>>;
+        std::vector<CaseResult> results =
+            guarded_cases("hydrostatic", [&] { return validate_hydrostatic(size); });
+        for (const auto& [name, run] : std::vector<Case>{
+                 {"dam break", [&] { return validate_dam_break(size, shared_validation_dir()); }},
+                 {"poiseuille", [&] { return validate_poiseuille(size); }},
+                 {"couette", [&] { return validate_couette(size); }},
+                 {"paddle leak", [&] { return validate_paddle_leak(size); }},
+                 {"open wall", [&] { return validate_open_wall_impact(size); }},
+                 {"mass", [&] { return validate_mass_conservation(size); }}}) {
+            for (auto&& r : guarded_cases(name, [&] { return std::vector<CaseResult>{run()}; }))
+                results.push_back(r);
+        }
         return results;
     }
     if (group == "solid") return validate_solids(size);

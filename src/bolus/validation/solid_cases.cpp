@@ -541,11 +541,15 @@ std::vector<CaseResult> brittle_bar_cases(CaseSize size) {
 }
 
 std::vector<CaseResult> validate_solids(CaseSize size) {
-    std::vector<CaseResult> out = plate_cases(size);
+    std::vector<CaseResult> out;
     for (auto&& group :
-         {rings_cases(size),
-          std::vector<CaseResult>{elastic_squeeze_case(size), plastic_squeeze_case(size)},
-          brittle_bar_cases(size)})
+         {guarded_cases("plate", [&] { return plate_cases(size); }),
+          guarded_cases("rubber rings", [&] { return rings_cases(size); }),
+          guarded_cases("elastic squeeze",
+                        [&] { return std::vector<CaseResult>{elastic_squeeze_case(size)}; }),
+          guarded_cases("plastic squeeze",
+                        [&] { return std::vector<CaseResult>{plastic_squeeze_case(size)}; }),
+          guarded_cases("brittle bar", [&] { return brittle_bar_cases(size); })})
         out.insert(out.end(), group.begin(), group.end());
     return out;
 }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,11 @@ struct CaseResult {
     std::string detail;  // what the numbers were
     bool passed() const { return measured <= tolerance; }
 };
+
+// Runs a group of cases; when one blows up (NumericalError) the group becomes a single failed
+// result that says so, and `bolus validate` goes on with the next group.
+std::vector<CaseResult> guarded_cases(const std::string& name,
+                                      const std::function<std::vector<CaseResult>()>& run_cases);
 
 // Size of a case: quick runs in seconds (ctest), full at a finer spacing (bolus validate --full).
 enum class CaseSize { quick, full };
