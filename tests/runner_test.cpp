@@ -30,6 +30,16 @@ fs::path fresh_dir(const std::string& name) {
     return dir;
 }
 
+// A scene run uninterrupted uninterrupted to `end_time` into a fresh folder `name`.
+RunOptions run_whole(const SceneSource& source, const std::string& name, double end_time) {
+    RunOptions whole;
+    whole.out_dir = fresh_dir(name);
+    whole.quiet = true;
+    whole.end_time = end_time;
+    run_scene(source, whole);
+    return whole;
+}
+
 }  // namespace
 
 TEST(Runner, EveryBuiltinSceneRunsAFewSteps) {
@@ -62,11 +72,7 @@ TEST(Runner, ResumedRunMatchesUninterruptedBitwise) {
     const SceneSource source = read_scene_source(
         "hydrostatic", {"simulation.spacing=0.02", "output.checkpoint_every_steps=25",
                         "simulation.output_interval=0.005"});
-    RunOptions whole;
-    whole.out_dir = fresh_dir("whole");
-    whole.quiet = true;
-    whole.end_time = 0.03;
-    run_scene(source, whole);
+    const RunOptions whole = run_whole(source, "whole", 0.03);
 
     RunOptions part = whole;
     part.out_dir = fresh_dir("part");
@@ -97,11 +103,7 @@ TEST(Runner, AStopRequestWritesACheckpointAndTheRunResumesBitwise) {
     // stops after its step, checkpoints, says "interrupted", and resumes to the same end.
     const SceneSource source = read_scene_source(
         "hydrostatic", {"simulation.spacing=0.02", "simulation.output_interval=0.005"});
-    RunOptions whole;
-    whole.out_dir = fresh_dir("whole_uninterrupted");
-    whole.quiet = true;
-    whole.end_time = 0.02;
-    run_scene(source, whole);
+    const RunOptions whole = run_whole(source, "whole_uninterrupted", 0.02);
 
     RunOptions part = whole;
     part.out_dir = fresh_dir("interrupted");
