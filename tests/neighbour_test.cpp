@@ -53,6 +53,38 @@ TEST(Neighbours, MatchBruteForcePeriodic) {
                                PeriodicBox{{0, 0, 0}, {1, 0.6, 0.4}, {true, false, true}});
 }
 
+// Points in cell order (the simulation sorts them so) take the half lists' index-range search;
+// later builds reuse the last build's per-thread sizes, and a build that outgrows them (here a
+// denser cloud) falls back to counting first. Every build must list exactly the pairs.
+TEST(Neighbours, HalfListsOfCellOrderedPointsMatchBruteForceAcrossRebuilds) {
+    const PeriodicBox box{{0, 0, 0}, {0.6, 0.5, 0.4}, {true, false, false}};
+    const double radius = 0.07;
+    NeighbourLists half;
+    for (const auto& [n, seed] : {std::pair{1200, 3u}, {1200, 4u}, {3000, 5u}, {900, 6u}}) {
+        auto points = random_points(static_cast<std::size_t>(n), box.min, box.max, seed);
+        CellGrid grid;
+        grid.build(points, radius, box);
+        std::vector<Vec3> sorted;
+        for (std::uint32_t k : grid.sorted()) sorted.push_back(points[k]);
+        grid.build(sorted, radius, box);
+        ASSERT_TRUE(grid.in_cell_order());
+        half.build(sorted, grid, radius, box, true);
+        std::size_t pairs = 0;
+        for (std::size_t i = 0; i < sorted.size(); ++i) {
+            std::set<std::uint32_t> expected;
+            for (std::size_t j = i + 1; j < sorted.size(); ++j)
+                if (norm2(box.separation(sorted[i], sorted[j])) < radius * radius)
+                    expected.insert(static_cast<std::uint32_t>(j));
+            const auto got = half.of(i);
+            ASSERT_EQ(std::set<std::uint32_t>(got.begin(), got.end()), expected)
+                << "particle " << i << " of " << n;
+            ASSERT_TRUE(std::is_sorted(got.begin(), got.end()));
+            pairs += expected.size();
+        }
+        EXPECT_EQ(half.pair_count(), pairs);
+    }
+}
+
 TEST(Neighbours, HalfListsHoldEachPairOnce) {
     const auto points = random_points(800, {0, 0, 0}, {0.5, 0.5, 0.5}, 9);
     const PeriodicBox box{{0, 0, 0}, {0.5, 0.5, 0.5}, {true, true, false}};

@@ -13,9 +13,13 @@ struct CubicSpline {
     double h;
     double inv_h;          // 1 / h: a multiply per pair instead of a division
     double sigma_over_h3;  // 1 / (pi h^3)
+    double sigma_over_h5;  // 1 / (pi h^5), for the gradient factor without a division
 
     explicit CubicSpline(double h_)
-        : h(h_), inv_h(1.0 / h_), sigma_over_h3(1.0 / (std::numbers::pi * h_ * h_ * h_)) {}
+        : h(h_),
+          inv_h(1.0 / h_),
+          sigma_over_h3(1.0 / (std::numbers::pi * h_ * h_ * h_)),
+          sigma_over_h5(sigma_over_h3 / (h_ * h_)) {}
 
     static constexpr double support_ratio = 2.0;  // support radius / h
     // Cleary's viscosity normalisation xi for this kernel (Cleary 1998; paper eq. 2).
@@ -41,10 +45,9 @@ struct CubicSpline {
     double gradient_factor(double r) const {
         const double q = r * inv_h;
         if (q >= 2) return 0;
-        const double c = sigma_over_h3 / (h * h);
-        if (q < 1) return c * (-3 + 2.25 * q);
+        if (q < 1) return sigma_over_h5 * (-3 + 2.25 * q);
         const double t = 2 - q;
-        return -c * 0.75 * t * t / q;
+        return -sigma_over_h5 * 0.75 * t * t / q;
     }
 };
 

@@ -11,9 +11,13 @@ struct WendlandC2 {
     double h;
     double inv_h;          // 1 / h: a multiply per pair instead of a division
     double sigma_over_h3;  // 21 / (16 pi h^3)
+    double sigma_over_h5;  // 21 / (16 pi h^5), for the gradient factor without a division
 
     explicit WendlandC2(double h_)
-        : h(h_), inv_h(1.0 / h_), sigma_over_h3(21.0 / (16.0 * std::numbers::pi * h_ * h_ * h_)) {}
+        : h(h_),
+          inv_h(1.0 / h_),
+          sigma_over_h3(21.0 / (16.0 * std::numbers::pi * h_ * h_ * h_)),
+          sigma_over_h5(sigma_over_h3 / (h_ * h_)) {}
 
     static constexpr double support_ratio = 2.0;
     // Cleary's xi for this kernel: the value that makes eq. 2's viscous term reproduce the
@@ -38,7 +42,7 @@ struct WendlandC2 {
         const double q = r * inv_h;
         if (q >= 2) return 0;
         const double t = 1 - 0.5 * q;
-        return sigma_over_h3 / (h * h) * (-5 * t * t * t);
+        return sigma_over_h5 * (-5 * t * t * t);
     }
 };
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <omp.h>
+
 #include "bolus/core/parallel.hpp"
 
 namespace bolus {
@@ -56,39 +58,111 @@ void CellGrid::build(std::span<const Vec3> points, double min_cell, const Period
     for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
     order_.resize(points.size());
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::uint32_t p = 0; p < points.size(); ++p) order_[fill[cell_of[p]]++] = p;
+    in_cell_order_ = true;
+    for (std::uint32_t p = 0; p < points.size(); ++p) {
+        const std::uint32_t at = fill[cell_of[p]]++;
+        order_[at] = p;
+        in_cell_order_ = in_cell_order_ && at == p;
+    }
 }
 
 template <class Gather>
 void NeighbourLists::build_with(std::size_t n, Gather&& gather) {
-    // Two passes over the same search: count, prefix-sum, fill. Both are parallel and the
-    // result does not depend on the thread count.
+    // Each thread lists a contiguous block of particles into its own region of indices_,
+    // sized from the last build's share plus 10 %; the regions are then closed up in thread
+    // order. A region that overflows (the first build, or a sudden change) falls back to two
+    // passes: count, prefix-sum, fill. The result does not depend on the thread count.
+    const std::size_t threads = static_cast<std::size_t>(omp_get_max_threads());
     offsets_.assign(n + 1, 0);
-    parallel_for(n, [&](std::size_t i) {
-        std::uint64_t count = 0;
-        gather(i, [&](std::uint32_t) { ++count; });
-        offsets_[i + 1] = count;
-    });
-    for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
-    indices_.resize(offsets_[n]);
-    parallel_for(n, [&](std::size_t i) {
-        std::uint64_t at = offsets_[i];
-        gather(i, [&](std::uint32_t j) { indices_[at++] = j; });
-    });
+    std::vector<std::uint64_t> region(threads + 1, 0), used(threads, 0);
+    const bool sized = region_share_.size() == threads;
+    if (sized) {
+        for (std::size_t t = 0; t < threads; ++t)
+            region[t + 1] = region[t] + region_share_[t] + region_share_[t] / 10 + 256;
+        indices_.resize(region[threads]);
+    }
+    bool overflow = !sized;
+    if (sized) {
+#pragma omp parallel num_threads(static_cast<int>(threads)) reduction(|| : overflow)
+        {
+            const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+            const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
+            std::uint64_t at = region[t];
+            const std::uint64_t end = region[t + 1];
+            // A smaller team than asked for would leave blocks unlisted: take the two passes.
+            overflow = static_cast<std::size_t>(omp_get_num_threads()) != threads;
+            for (std::size_t i = lo; i < hi && !overflow; ++i) {
+                gather(i, [&](std::uint32_t j) {
+                    if (at < end) indices_[at] = j;
+                    ++at;
+                });
+                overflow = at > end;
+                offsets_[i + 1] = at;
+            }
+            used[t] = at - region[t];
+        }
+    }
+    if (!overflow) {
+        // Close the gaps between the regions, in thread order.
+        std::uint64_t start = 0;
+        for (std::size_t t = 0; t < threads; ++t) {
+            const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
+            const std::uint64_t shift = region[t] - start;
+            if (shift > 0) {
+                std::copy(indices_.begin() + static_cast<std::ptrdiff_t>(region[t]),
+                          indices_.begin() + static_cast<std::ptrdiff_t>(region[t] + used[t]),
+                          indices_.begin() + static_cast<std::ptrdiff_t>(start));
+                for (std::size_t i = lo; i < hi; ++i) offsets_[i + 1] -= shift;
+            }
+            start += used[t];
+        }
+        indices_.resize(start);
+    } else {
+        parallel_for(n, [&](std::size_t i) {
+            std::uint64_t count = 0;
+            gather(i, [&](std::uint32_t) { ++count; });
+            offsets_[i + 1] = count;
+        });
+        for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
+        indices_.resize(offsets_[n]);
+        parallel_for(n, [&](std::size_t i) {
+            std::uint64_t at = offsets_[i];
+            gather(i, [&](std::uint32_t j) { indices_[at++] = j; });
+        });
+    }
+    region_share_.resize(threads);
+    for (std::size_t t = 0; t < threads; ++t) {
+        const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
+        region_share_[t] = offsets_[hi] - offsets_[lo];
+    }
 }
 
 void NeighbourLists::build(std::span<const Vec3> points, const CellGrid& grid, double radius,
                            const PeriodicBox& box, bool half) {
     const double r2 = radius * radius;
     const bool periodic = box.any();
-    build_with(points.size(), [&](std::size_t i, auto&& emit) {
-        const Vec3 xi = points[i];
-        grid.for_each_near(xi, [&](std::uint32_t j) {
-            if (j == i || (half && j < i)) return;
-            const Vec3 r = periodic ? box.separation(xi, points[j]) : xi - points[j];
-            if (norm2(r) < r2) emit(j);
+    if (half && grid.in_cell_order()) {
+        // The points of a cell are an index range: a half list searches only j > i.
+        build_with(points.size(), [&](std::size_t i, auto&& emit) {
+            const Vec3 xi = points[i];
+            const std::uint32_t after = static_cast<std::uint32_t>(i) + 1;
+            grid.for_each_near_cell(xi, [&](std::uint32_t begin, std::uint32_t end) {
+                for (std::uint32_t j = std::max(begin, after); j < end; ++j) {
+                    const Vec3 r = periodic ? box.separation(xi, points[j]) : xi - points[j];
+                    if (norm2(r) < r2) emit(j);
+                }
+            });
         });
-    });
+    } else {
+        build_with(points.size(), [&](std::size_t i, auto&& emit) {
+            const Vec3 xi = points[i];
+            grid.for_each_near(xi, [&](std::uint32_t j) {
+                if (j == i || (half && j < i)) return;
+                const Vec3 r = periodic ? box.separation(xi, points[j]) : xi - points[j];
+                if (norm2(r) < r2) emit(j);
+            });
+        });
+    }
     // Sorted neighbour indices: the same lists whatever the grid's visiting order, and
     // ascending memory access in the force loop.
     parallel_for(points.size(), [&](std::size_t i) {

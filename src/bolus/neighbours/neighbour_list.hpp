@@ -56,7 +56,20 @@ class CellGrid {
     // Calls f(j) for every point j in the 27 cells around x (wrapping along periodic axes).
     // Along a periodic axis with fewer than 3 cells, cells are visited once each.
     template <class F>
-    void for_each_near(const Vec3& x, F&& f) const;
+    void for_each_near(const Vec3& x, F&& f) const {
+        for_each_near_cell(x, [&](std::uint32_t begin, std::uint32_t end) {
+            for (std::uint32_t s = begin; s < end; ++s) f(order_[s]);
+        });
+    }
+
+    // Calls f(begin, end) for each of the 27 cells around x: the cell's points are
+    // sorted()[begin .. end).
+    template <class F>
+    void for_each_near_cell(const Vec3& x, F&& f) const;
+
+    // True when the points were already in cell order (sorted() is 0, 1, 2, ...), so that the
+    // points of a cell are the index range [begin, end) itself.
+    bool in_cell_order() const { return in_cell_order_; }
 
     std::array<int, 3> dims() const { return dims_; }
 
@@ -72,6 +85,7 @@ class CellGrid {
     std::array<bool, 3> periodic_{false, false, false};
     std::vector<std::uint32_t> cell_start_;  // dims product + 1
     std::vector<std::uint32_t> order_;
+    bool in_cell_order_ = false;
 };
 
 // Compressed neighbour lists: the neighbours of i are indices()[offsets()[i] .. offsets()[i+1]).
@@ -109,10 +123,12 @@ class NeighbourLists {
 
     std::vector<std::uint64_t> offsets_;
     std::vector<std::uint32_t> indices_;
+    // Each thread's share of the pairs at the last build: the next build's regions.
+    std::vector<std::uint64_t> region_share_;
 };
 
 template <class F>
-void CellGrid::for_each_near(const Vec3& x, F&& f) const {
+void CellGrid::for_each_near_cell(const Vec3& x, F&& f) const {
     if (order_.empty()) return;
     int c[3];
     for (int a = 0; a < 3; ++a) c[a] = cell_coord(x[a], a);
@@ -145,8 +161,7 @@ void CellGrid::for_each_near(const Vec3& x, F&& f) const {
                 else if (i < 0 || i >= dims_[0])
                     continue;
                 const std::size_t cell = linear(ii, jj, kk);
-                for (std::uint32_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s)
-                    f(order_[s]);
+                f(cell_start_[cell], cell_start_[cell + 1]);
             }
         }
     }

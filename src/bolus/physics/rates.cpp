@@ -231,6 +231,10 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
 #pragma omp parallel
     {
         const int tid = omp_get_thread_num();
+        // Per-thread copies: the pair loop then keeps them in registers (the shared originals
+        // would be reloaded after every store to another particle's sums).
+        const K kern = kernel;
+        const double cutoff2 = support2;
         RateWorkspace::Accumulator& acc = sums[tid];
         acc.acceleration.assign(n, Vec3{});
         acc.density_rate.assign(n, 0.0);
@@ -265,8 +269,8 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 const RateWorkspace::PairState& sj = state[j];
                 const Vec3 r = Periodic ? s.box.separation(si.x, sj.x) : si.x - sj.x;
                 const double r2 = norm2(r);
-                if (r2 >= support2) continue;
-                const double F = kernel.gradient_factor(std::sqrt(r2));  // grad_a W = r F
+                if (r2 >= cutoff2) continue;
+                const double F = kern.gradient_factor(std::sqrt(r2));  // grad_a W = r F
                 const Vec3 vij = si.v - sj.v;
                 const double v_dot_r = dot(vij, r);
                 // eq. 1, for both: v_ji . grad_b W_ba = v_ij . grad_a W_ab
@@ -314,7 +318,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 a_i -= sj.m * push;
                 a[j] += si.m * push;
                 if constexpr (Xsph) {
-                    const double wgt = 2 * kernel.value(std::sqrt(r2)) / (si.rho + sj.rho);
+                    const double wgt = 2 * kern.value(std::sqrt(r2)) / (si.rho + sj.rho);
                     drift_i -= (sj.m * wgt) * vij;
                     acc.drift[j] += (si.m * wgt) * vij;
                 }
@@ -343,7 +347,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 const Vec3 r =
                     Periodic ? s.box.separation(si.x, w.position[k]) : si.x - w.position[k];
                 const double r2 = norm2(r);
-                if (r2 >= support2) continue;
+                if (r2 >= cutoff2) continue;
                 const Vec3 nk = w.normal[k];
                 const double d = dot(r, nk);
                 Vec3 a_wall{};
@@ -386,7 +390,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                     }
                 }
                 if (wall_viscosity > 0) {
-                    const double F = kernel.gradient_factor(std::sqrt(r2));
+                    const double F = kern.gradient_factor(std::sqrt(r2));
                     const double m_k = rho0_i * w.area[k] * dx;
                     const double v_dot_r = dot(si.v - w.velocity[k], r);
                     a_wall += (m_k * xi * wall_viscosity * v_dot_r * F /
@@ -401,7 +405,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                     if (!ti.fluid && s.solid_wall_viscosity) {
                         const double v_dot_r = dot(si.v - w.velocity[k], r);
                         if (v_dot_r < 0) {
-                            const double F = kernel.gradient_factor(std::sqrt(r2));
+                            const double F = kern.gradient_factor(std::sqrt(r2));
                             const double m_k = rho0_i * w.area[k] * dx;
                             const double pi = monaghan_viscosity(
                                 v_dot_r, r2, eta2, h, ti.sound_speed, 0.5 * (si.rho + rho0_i), av);
