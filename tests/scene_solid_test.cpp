@@ -83,6 +83,38 @@ region = { shape = "sphere", center = [0, 0, 0], radius = 0.003 }
     EXPECT_NE(e.find("did you mean \"gummy\""), std::string::npos) << e;
 }
 
+TEST(SceneSolid, FailureStrainNeedsAYieldStress) {
+    const std::string elastic = error_of(base + R"(
+[[material]]
+name = "m"
+bulk_modulus = 1e6
+shear_modulus = 5e5
+failure_strain = 2
+)");
+    EXPECT_NE(elastic.find("test.toml:"), std::string::npos) << elastic;
+    EXPECT_NE(elastic.find("material[0].failure_strain"), std::string::npos) << elastic;
+    EXPECT_NE(elastic.find("yield_stress"), std::string::npos) << elastic;
+    const std::string negative = error_of(base + R"(
+[[material]]
+name = "m"
+bulk_modulus = 1e6
+shear_modulus = 5e5
+yield_stress = 5e4
+failure_strain = -1
+)");
+    EXPECT_NE(negative.find("material[0].failure_strain"), std::string::npos) << negative;
+    const SceneConfig ok = load(base + R"(
+[[material]]
+name = "m"
+bulk_modulus = 1e6
+shear_modulus = 5e5
+yield_stress = 5e4
+failure_strain = 2
+)");
+    EXPECT_EQ(ok.materials.at(0).failure_strain, 2.0);
+    EXPECT_TRUE(ok.materials.at(0).tears());
+}
+
 TEST(SceneSolid, PoissonRatioOutOfRangeIsAnError) {
     const std::string e = error_of(base + R"(
 [[material]]

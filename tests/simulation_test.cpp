@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <string>
 
 #include "test_files.hpp"
@@ -255,6 +257,73 @@ region = {{ shape = "box", min = [0, -0.003, -0.003], max = [0.004, 0.003, 0.003
 // Two bodies that move apart do not pull on each other (issue 3, part 5): the opening gap
 // relieves compression but leaves no tension. Eq. 1 over every pair (the paper's literal
 // form) puts the facing layers in tension as they part.
+// A hardening gel bar (the jelly bean's K, G and Y, H = 10 Y) pulled by two grips to 6.5 %
+// strain. With a strain at fracture of 0.1 it tears and lets go (two halves, the load gone);
+// without one it is still whole and near its peak load. (Pulled further, the plain bar parts
+// too, at 10-12 % strain: SPH's tensile instability, docs/validation.md.)
+TEST(Simulation, PlasticBarTearsWhereItsPlasticStrainReachesTheStrainAtFracture) {
+    struct Pulled {
+        Simulation::FragmentReport fragments;
+        double max_damage = 0, peak_load = 0, last_load = 0;
+    };
+    auto pull = [](double failure_strain) {
+        const double dx = 0.5e-3, length = 12e-3, side = 3e-3, grip = 2e-3, speed = 0.1;
+        SolidMaterial gel;
+        gel.name = "gel";
+        gel.density = 1200;
+        gel.bulk_modulus = 3.15e6;
+        gel.shear_modulus = 1.17e6;
+        gel.yield_stress = 55.2e3;
+        gel.hardening = 552e3;
+        gel.failure_strain = failure_strain;
+        SceneConfig s;
+        s.name = "tear";
+        s.source_file = "test";
+        s.spacing = dx;
+        s.gravity = {0, 0, 0};
+        s.max_speed = speed;
+        s.domain_min = {-0.1, -0.1, -0.1};
+        s.domain_max = {0.1, 0.1, 0.1};
+        s.materials.push_back(gel);
+        SolidConfig bar;
+        bar.name = "bar";
+        bar.material = "gel";
+        bar.region.kind = ShapeConfig::Kind::box;
+        bar.region.min = {-0.5 * length - grip, -0.5 * side, -0.5 * side};
+        bar.region.max = {0.5 * length + grip, 0.5 * side, 0.5 * side};
+        for (int end : {-1, 1}) {
+            ClampConfig c;
+            c.region.kind = ShapeConfig::Kind::box;
+            c.region.min = {end < 0 ? -length : 0.5 * length, -side, -side};
+            c.region.max = {end < 0 ? -0.5 * length : length, side, side};
+            c.velocity = {end * speed, 0, 0};
+            bar.clamps.push_back(c);
+        }
+        s.solids.push_back(bar);
+        Simulation sim(s);
+        Pulled r;
+        while (sim.time() < 0.065 * length / (2 * speed)) {
+            sim.step();
+            r.last_load = -sim.clamps()[1].force.x;  // the bar pulls the right grip back
+            r.peak_load = std::max(r.peak_load, r.last_load);
+        }
+        r.fragments = sim.update_derived_fields();
+        for (const double d : sim.particles()[sim.fields().damage])
+            r.max_damage = std::max(r.max_damage, d);
+        return r;
+    };
+    const Pulled torn = pull(0.1);
+    EXPECT_GE(torn.fragments.count, 2u);
+    EXPECT_LT(torn.fragments.largest_fraction, 0.75);  // parted across, not a chip off a grip
+    EXPECT_EQ(torn.max_damage, 1.0);
+    EXPECT_LT(std::abs(torn.last_load), 0.1 * torn.peak_load);
+    const Pulled whole = pull(std::numeric_limits<double>::infinity());
+    EXPECT_EQ(whole.fragments.count, 1u);
+    EXPECT_EQ(whole.max_damage, 0.0);
+    EXPECT_GT(whole.last_load, 0.8 * whole.peak_load);
+    EXPECT_GT(whole.peak_load, 0.9 * torn.peak_load);  // the same bar until it tears
+}
+
 TEST(Simulation, PartingBodiesPutNeitherInTension) {
     const double with_rule = lowest_pressure_of_parting_blocks(true);
     const double without = lowest_pressure_of_parting_blocks(false);

@@ -341,6 +341,14 @@ TEST(Plasticity, RadialReturnBelowYield) {
     EXPECT_LT(von_mises(r.stress), vm);
 }
 
+TEST(Plasticity, DuctileDamageIsThePlasticStrainOverTheStrainAtFracture) {
+    EXPECT_EQ(ductile_damage(0.0, 2.0), 0.0);
+    EXPECT_DOUBLE_EQ(ductile_damage(0.5, 2.0), 0.25);
+    EXPECT_DOUBLE_EQ(ductile_damage(1.5, 2.0), 0.75);
+    EXPECT_EQ(ductile_damage(2.0, 2.0), 1.0);  // torn: the bond breaks at D = 1
+    EXPECT_EQ(ductile_damage(7.0, 2.0), 1.0);  // and the damage stays capped
+}
+
 // ---------------------------------------------------------------------------------------------
 // Damage
 

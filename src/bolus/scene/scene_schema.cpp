@@ -571,6 +571,16 @@ Table material_table() {
             .at_least(0)
             .describe("The linear hardening modulus H (eq. 16); 0 is perfectly plastic."));
     t.params.push_back(
+        s::number("failure_strain")
+            .optional()
+            .with_unit("1")
+            .above(0)
+            .describe("The plastic strain eps_f at which the material tears (beyond the paper): "
+                      "damage D = eps_p / eps_f removes the tensile stress as the plastic strain "
+                      "grows, and a particle parts from its neighbours at D = 1 (Johnson & Cook "
+                      "1985 with a constant strain at fracture). Needs `yield_stress`; left out, "
+                      "a plastic material never tears."));
+    t.params.push_back(
         s::number("flaw_density")
             .optional()
             .with_unit("1/m^3")
@@ -1173,6 +1183,12 @@ class Converter {
         }
         if (auto y = r.optional_number("yield_stress")) m.yield_stress = *y;
         m.hardening = r.number("hardening");
+        if (auto eps_f = r.optional_number("failure_strain")) {
+            if (!m.plastic())
+                errors_.error(r.where("failure_strain"), r.path("failure_strain"),
+                              "a material tears by plastic strain: give `yield_stress` too");
+            m.failure_strain = *eps_f;
+        }
         m.weibull_modulus = r.number("weibull_modulus");
         if (auto k = r.optional_number("flaw_density")) m.flaw_density = *k;
         if (auto cg = r.optional_number("crack_speed"))

@@ -744,6 +744,8 @@ void Simulation::update_plasticity_and_damage(double dt) {
             S[i] = to_mat3(rr.stress);
             eps_p[i] += rr.plastic_strain_increment;
             yield[i] = rr.yield_stress;
+            if (m.tears())
+                damage[i] = std::max(damage[i], ductile_damage(eps_p[i], m.failure_strain));
         }
         if (m.brittle() && damage[i] < 1) {  // eqs. 19-22 with the undamaged stress
             const double p = solid_pressure(rho[i], m.density, m.sound_speed());

@@ -20,6 +20,8 @@ struct SolidMaterial {
     // Plasticity: elastic while yield_stress is infinite.
     double yield_stress = std::numeric_limits<double>::infinity();  // sigma_y, Pa
     double hardening = 0;                                           // H, Pa
+    // Ductile tearing (plasticity.hpp, ductile_damage): off while failure_strain is infinite.
+    double failure_strain = std::numeric_limits<double>::infinity();  // eps_f
     // Brittle damage: off while flaw_density is 0.
     double flaw_density = 0;     // k, m^-3
     double weibull_modulus = 9;  // m
@@ -27,6 +29,7 @@ struct SolidMaterial {
 
     bool plastic() const { return std::isfinite(yield_stress); }
     bool brittle() const { return flaw_density > 0; }
+    bool tears() const { return std::isfinite(failure_strain); }
     double sound_speed() const { return solid_sound_speed(bulk_modulus, density); }  // eq. 8
     double damage_alpha() const {                                                    // eq. 20
         return grady_kipp_alpha(crack_speed, flaw_density, weibull_modulus);

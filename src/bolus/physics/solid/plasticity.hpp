@@ -10,6 +10,7 @@
 // H = 0 is perfect plasticity.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "bolus/core/sym_tensor3.hpp"
@@ -33,6 +34,18 @@ inline RadialReturn radial_return(const SymTensor3& trial, double yield_stress,
     const double increment = (vm - yield_stress) / (3 * shear_modulus + hardening);
     const double hardened = yield_stress + hardening * increment;
     return {(hardened / vm) * trial, increment, hardened};
+}
+
+// Ductile tearing (beyond the paper, whose plastic foods never fail): the cumulative damage of
+// Johnson & Cook (1985, eq. 2) with a constant strain at fracture eps_f,
+//   D = sum d eps_p / eps_f = eps_p / eps_f,  capped at 1,
+// so a particle loses its tensile strength in proportion to the plastic strain it has taken
+// and parts from its neighbours (D = 1, a broken bond) at eps_p = eps_f. The damage removes
+// the tensile part of the stress as brittle damage does (damage.hpp), so compression still
+// holds. Johnson & Cook's eps_f falls with the stress triaxiality; a constant is the simplest
+// member of the family and needs one measured number, the strain at which the food tears.
+inline double ductile_damage(double plastic_strain, double failure_strain) {
+    return std::min(1.0, plastic_strain / failure_strain);
 }
 
 }  // namespace bolus
