@@ -24,9 +24,22 @@ TEST(ValidationSolid, DISABLED_OscillatingPlate) {
     for (const CaseResult& r : plate_cases(CaseSize::quick)) expect_passes(r);
 }
 
-// Known failure, kept visible: the rings flatten, lose energy and break into pieces.
+// Known failure, kept visible: at Gray's artificial stress 0.3 the rings tear (the tensile
+// instability) and lose energy.
 TEST(ValidationSolid, DISABLED_RubberRings) {
     for (const CaseResult& r : rings_cases(CaseSize::quick)) expect_passes(r);
+}
+
+// At an artificial stress of 0.6 the rings rebound whole, two pieces of half the particles
+// each, with momentum kept to round-off (their energy still falls by about 40 %).
+TEST(ValidationSolid, RubberRingsReboundWholeAtArtificialStress06) {
+    const RingsResult r = validate_rubber_rings(CaseSize::quick, 0.6);
+    EXPECT_TRUE(r.failure.empty()) << r.failure;
+    EXPECT_EQ(r.fragments, 2u);
+    EXPECT_NEAR(r.largest_fraction, 0.5, 0.01);
+    EXPECT_LT(r.momentum_error, 1e-12);
+    EXPECT_LT(r.left_velocity, -10);  // moving apart after the rebound
+    EXPECT_GT(r.right_velocity, 10);
 }
 
 // Known failure, kept visible: the force falls 6-12 % below sigma_y A0 L0 / L.

@@ -454,6 +454,17 @@ std::vector<CaseResult> rings_cases(CaseSize size) {
                        2, "%",
                        fmt::format("final {:+.2f} %, worst {:.2f} %", 100 * with.final_energy_error,
                                    100 * with.worst_energy_error)});
+        // Gray's 0.3 does not hold off the tensile instability here (docs/validation.md, "Bars
+        // pulled in tension"); at 0.6 the rings come apart whole. Reported beside, not instead.
+        const RingsResult stronger = validate_rubber_rings(size, 0.6);
+        out.push_back({"rings", "pieces after rebound, artificial stress 0.6 (2 wanted)",
+                       std::abs(static_cast<double>(stronger.fragments) - 2), 0, "pieces",
+                       fmt::format("{} fragments, largest {:.2f}; mean x velocity {:.1f} / {:.1f} "
+                                   "m/s; energy change {:+.1f} % (worst {:.1f} %)",
+                                   stronger.fragments, stronger.largest_fraction,
+                                   stronger.left_velocity, stronger.right_velocity,
+                                   100 * stronger.final_energy_error,
+                                   100 * stronger.worst_energy_error)});
         const bool differs = !without.failure.empty() || without.fragments != with.fragments;
         out.push_back({"rings", "artificial stress matters: pieces without it differ",
                        differs ? 0.0 : 1.0, 0, "",
