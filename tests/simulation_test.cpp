@@ -16,6 +16,7 @@
 #include "bolus/output/checkpoint.hpp"
 #include "bolus/scene/scene_schema.hpp"
 #include "bolus/sim/simulation.hpp"
+#include "bolus/validation/validation.hpp"
 
 using namespace bolus;
 
@@ -276,31 +277,7 @@ TEST(Simulation, PlasticBarTearsWhereItsPlasticStrainReachesTheStrainAtFracture)
         gel.yield_stress = 55.2e3;
         gel.hardening = 552e3;
         gel.failure_strain = failure_strain;
-        SceneConfig s;
-        s.name = "tear";
-        s.source_file = "test";
-        s.spacing = dx;
-        s.gravity = {0, 0, 0};
-        s.max_speed = speed;
-        s.domain_min = {-0.1, -0.1, -0.1};
-        s.domain_max = {0.1, 0.1, 0.1};
-        s.materials.push_back(gel);
-        SolidConfig bar;
-        bar.name = "bar";
-        bar.material = "gel";
-        bar.region.kind = ShapeConfig::Kind::box;
-        bar.region.min = {-0.5 * length - grip, -0.5 * side, -0.5 * side};
-        bar.region.max = {0.5 * length + grip, 0.5 * side, 0.5 * side};
-        for (int end : {-1, 1}) {
-            ClampConfig c;
-            c.region.kind = ShapeConfig::Kind::box;
-            c.region.min = {end < 0 ? -length : 0.5 * length, -side, -side};
-            c.region.max = {end < 0 ? -0.5 * length : length, side, side};
-            c.velocity = {end * speed, 0, 0};
-            bar.clamps.push_back(c);
-        }
-        s.solids.push_back(bar);
-        Simulation sim(s);
+        Simulation sim(pulled_bar_scene(gel, dx, length, side, grip, speed));
         Pulled r;
         while (sim.time() < 0.065 * length / (2 * speed)) {
             sim.step();

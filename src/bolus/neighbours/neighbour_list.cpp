@@ -83,7 +83,7 @@ void NeighbourLists::build_with(std::size_t n, Gather&& gather) {
     }
     bool overflow = !sized;
     if (sized) {
-#pragma omp parallel num_threads(static_cast<int>(threads)) reduction(|| : overflow)
+#pragma omp parallel num_threads(static_cast <int>(threads)) reduction(|| : overflow)
         {
             const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
             const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;

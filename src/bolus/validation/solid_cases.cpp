@@ -232,6 +232,35 @@ RingsResult validate_rubber_rings(CaseSize size, double artificial_stress) {
 
 namespace bolus {
 
+SceneConfig pulled_bar_scene(const SolidMaterial& material, double dx, double length, double side,
+                             double grip, double speed) {
+    SceneConfig s;
+    s.name = "pulled-bar";
+    s.source_file = "validation:pulled-bar";
+    s.spacing = dx;
+    s.gravity = {0, 0, 0};
+    s.max_speed = speed;
+    s.domain_min = {-0.2, -0.2, -0.2};
+    s.domain_max = {0.2, 0.2, 0.2};
+    s.materials.push_back(material);
+    SolidConfig bar;
+    bar.name = "bar";
+    bar.material = material.name;
+    bar.region.kind = ShapeConfig::Kind::box;
+    bar.region.min = {-0.5 * length - grip, -0.5 * side, -0.5 * side};
+    bar.region.max = {0.5 * length + grip, 0.5 * side, 0.5 * side};
+    for (int end : {-1, 1}) {
+        ClampConfig c;
+        c.region.kind = ShapeConfig::Kind::box;
+        c.region.min = {end < 0 ? -length : 0.5 * length, -side, -side};
+        c.region.max = {end < 0 ? -0.5 * length : length, side, side};
+        c.velocity = {end * speed, 0, 0};
+        bar.clamps.push_back(c);
+    }
+    s.solids.push_back(bar);
+    return s;
+}
+
 // A brittle bar (the hoop candy's material, MODEL.md experiment 4: K 12.5 MPa, G 5.8 MPa,
 // m 9, C_g 45 m/s) pulled apart by two grips at 0.05 m/s each (strain rate 5 /s).
 BrittleBarResult validate_brittle_bar(CaseSize size, double flaw_density, std::uint64_t seed) {
@@ -245,31 +274,10 @@ BrittleBarResult validate_brittle_bar(CaseSize size, double flaw_density, std::u
     candy.flaw_density = flaw_density;
     candy.weibull_modulus = 9;
     candy.crack_speed = 45;
-    SceneConfig s;
+    SceneConfig s = pulled_bar_scene(candy, dx, length, side, grip, speed);
     s.name = "brittle-bar";
     s.source_file = "validation:brittle-bar";
-    s.spacing = dx;
-    s.gravity = {0, 0, 0};
-    s.max_speed = speed;
-    s.domain_min = {-0.2, -0.2, -0.2};  // room for the chips a fracture throws off
-    s.domain_max = {0.2, 0.2, 0.2};
-    s.materials.push_back(candy);
-    SolidConfig bar;
-    bar.name = "bar";
-    bar.material = "candy";
-    bar.seed = seed;
-    bar.region.kind = ShapeConfig::Kind::box;
-    bar.region.min = {-0.5 * length - grip, -0.5 * side, -0.5 * side};
-    bar.region.max = {0.5 * length + grip, 0.5 * side, 0.5 * side};
-    for (int end : {-1, 1}) {
-        ClampConfig c;
-        c.region.kind = ShapeConfig::Kind::box;
-        c.region.min = {end < 0 ? -length : 0.5 * length, -side, -side};
-        c.region.max = {end < 0 ? -0.5 * length : length, side, side};
-        c.velocity = {end * speed, 0, 0};
-        bar.clamps.push_back(c);
-    }
-    s.solids.push_back(bar);
+    s.solids[0].seed = seed;
     Simulation sim(s);
     BrittleBarResult r;
     const double area = side * side;
@@ -457,14 +465,14 @@ std::vector<CaseResult> rings_cases(CaseSize size) {
         // Gray's 0.3 does not hold off the tensile instability here (docs/validation.md, "Bars
         // pulled in tension"); at 0.6 the rings come apart whole. Reported beside, not instead.
         const RingsResult stronger = validate_rubber_rings(size, 0.6);
-        out.push_back({"rings", "pieces after rebound, artificial stress 0.6 (2 wanted)",
-                       std::abs(static_cast<double>(stronger.fragments) - 2), 0, "pieces",
-                       fmt::format("{} fragments, largest {:.2f}; mean x velocity {:.1f} / {:.1f} "
-                                   "m/s; energy change {:+.1f} % (worst {:.1f} %)",
-                                   stronger.fragments, stronger.largest_fraction,
-                                   stronger.left_velocity, stronger.right_velocity,
-                                   100 * stronger.final_energy_error,
-                                   100 * stronger.worst_energy_error)});
+        out.push_back(
+            {"rings", "pieces after rebound, artificial stress 0.6 (2 wanted)",
+             std::abs(static_cast<double>(stronger.fragments) - 2), 0, "pieces",
+             fmt::format("{} fragments, largest {:.2f}; mean x velocity {:.1f} / {:.1f} "
+                         "m/s; energy change {:+.1f} % (worst {:.1f} %)",
+                         stronger.fragments, stronger.largest_fraction, stronger.left_velocity,
+                         stronger.right_velocity, 100 * stronger.final_energy_error,
+                         100 * stronger.worst_energy_error)});
         const bool differs = !without.failure.empty() || without.fragments != with.fragments;
         out.push_back({"rings", "artificial stress matters: pieces without it differ",
                        differs ? 0.0 : 1.0, 0, "",

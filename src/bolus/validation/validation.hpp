@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "bolus/scene/scene_config.hpp"
+
 namespace bolus {
 
 struct CaseResult {
@@ -75,6 +77,12 @@ struct BrittleBarResult {
     std::vector<double> crack_x;  // x of the fully damaged particles
 };
 BrittleBarResult validate_brittle_bar(CaseSize size, double flaw_density, std::uint64_t seed);
+
+// A bar of `material` along x, `length` between two grips of `grip` each (clamped particles),
+// `side` x `side` across, the grips pulled apart at `speed` each; gravity off, a domain of
+// +-0.2 m (room for the chips a fracture throws off). Clamp 0 is the left grip, 1 the right.
+SceneConfig pulled_bar_scene(const SolidMaterial& material, double dx, double length, double side,
+                             double grip, double speed);
 
 // Gray et al.'s oscillating plate at tip speed V_f c0.
 struct PlateResult {
