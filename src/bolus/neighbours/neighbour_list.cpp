@@ -75,22 +75,20 @@ void NeighbourLists::build_with(std::size_t n, Gather&& gather) {
     const std::size_t threads = static_cast<std::size_t>(omp_get_max_threads());
     offsets_.assign(n + 1, 0);
     std::vector<std::uint64_t> region(threads + 1, 0), used(threads, 0);
-    const bool sized = region_share_.size() == threads;
-    if (sized) {
+    bool overflow = region_share_.size() != threads;  // no last build to size the regions by
+    if (!overflow) {
         for (std::size_t t = 0; t < threads; ++t)
             region[t + 1] = region[t] + region_share_[t] + region_share_[t] / 10 + 256;
         indices_.resize(region[threads]);
-    }
-    bool overflow = !sized;
-    if (sized) {
-#pragma omp parallel num_threads(static_cast <int>(threads)) reduction(|| : overflow)
+        const int team = static_cast<int>(threads);
+#pragma omp parallel num_threads(team) reduction(|| : overflow)
         {
             const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
             const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
             std::uint64_t at = region[t];
             const std::uint64_t end = region[t + 1];
             // A smaller team than asked for would leave blocks unlisted: take the two passes.
-            overflow = static_cast<std::size_t>(omp_get_num_threads()) != threads;
+            overflow = omp_get_num_threads() != team;
             for (std::size_t i = lo; i < hi && !overflow; ++i) {
                 gather(i, [&](std::uint32_t j) {
                     if (at < end) indices_[at] = j;
