@@ -69,9 +69,15 @@ std::vector<Body> bodies(const Mouth& m, double opening_deg) {
     return out;
 }
 
+// Teeth sit in their gums, and the floor of the mouth reaches under the lower gum (no seam).
+bool floor_and_lower_gum(const Body& a, const Body& b) {
+    return (a.name == "floor" && b.name == "lower_gum") ||
+           (a.name == "lower_gum" && b.name == "floor");
+}
 bool allowed_overlap(const Body& a, const Body& b) {
     return (a.tooth_jaw == 1 && b.upper_jaw_gum) || (b.tooth_jaw == 1 && a.upper_jaw_gum) ||
-           (a.tooth_jaw == -1 && b.lower_jaw_gum) || (b.tooth_jaw == -1 && a.lower_jaw_gum);
+           (a.tooth_jaw == -1 && b.lower_jaw_gum) || (b.tooth_jaw == -1 && a.lower_jaw_gum) ||
+           floor_and_lower_gum(a, b);
 }
 
 TriangleMesh test_food() {
@@ -142,6 +148,21 @@ TEST(AnatomyMouth, AtRestOnlyTeethAndTheirGumsOverlap) {
             EXPECT_FALSE(meshes_intersect(all[i].mesh, all[j].mesh))
                 << all[i].name << " and " << all[j].name;
         }
+}
+
+TEST(AnatomyMouth, FloorReachesUnderTheLowerGumLeavingNoSeam) {
+    // A seam between them narrower than two penalty ranges holds a fluid particle between its
+    // walls, and it falls through out of the mouth (saliva at 0.6 mm did): they must overlap.
+    const Mouth& m = coarse_mouth();
+    const auto all = bodies(m, m.params.gape_deg);
+    int pairs = 0;
+    for (const Body& a : all)
+        for (const Body& b : all)
+            if (&a < &b && floor_and_lower_gum(a, b)) {
+                EXPECT_TRUE(meshes_intersect(a.mesh, b.mesh));
+                ++pairs;
+            }
+    EXPECT_EQ(pairs, 1);
 }
 
 TEST(AnatomyMouth, ClosedIncisorsOverlapLikeScissorBlades) {

@@ -93,7 +93,7 @@ struct MouthParameters {
     double tongue_depth = 2.0e-3;      // tongue dorsum below the lower occlusal plane (< 0: above)
     double tongue_length = 46.0e-3;    // tip to the back of the modelled tongue body
     double tongue_clearance = 1.0e-3;  // tongue to the lower teeth, gum and floor at rest
-    double part_gap = 0.3e-3;          // palate-gum and floor-gum seams
+    double part_gap = 0.3e-3;          // the palate-gum seam (the floor reaches under the gum)
     double bonwill_side = 100.0e-3;    // condyle to condyle and condyle to lower incisal point
     double balkwill_angle_deg = 18.0;  // Bonwill triangle to the occlusal plane
     double mesh_cell = 0.35e-3;        // marching-tetrahedra cell of the teeth

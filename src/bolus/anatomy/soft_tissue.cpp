@@ -163,7 +163,10 @@ TriangleMesh make_floor(const DentalArch& arch, const MouthParameters& p) {
     const double z_top = -(p.occlusal_gap + p.floor_depth), z_bottom = z_top - p.floor_thickness;
     const auto f = [&arch, &p, y_end, z_top, z_bottom](const Vec3& x) {
         const ArchCoordinates a = arch.project(x);
-        const double boundary = gum_lingual(arch, a.s, p) - p.part_gap;
+        // 1 mm under the lingual face of the gum, not part_gap short of it: a seam narrower
+        // than two penalty ranges holds a particle between its walls, which then falls through
+        // it and out of the mouth (saliva at resolution factor 2 did, along the molars).
+        const double boundary = gum_lingual(arch, a.s, p) + 1 * mm;
         const double slab =
             rounded_rect(0, x.z - 0.5 * (z_top + z_bottom), 1, 0.5 * (z_top - z_bottom), 0);
         return std::max({a.v - boundary, slab, y_end - x.y});

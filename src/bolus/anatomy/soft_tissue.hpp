@@ -12,8 +12,9 @@
 //            palate_height + 3 mm, hollowed below by a vault that rises from the gum margin to
 //            palate_height over 12 mm (a smoothstep across the arch), ending at the distal
 //            contact of the last molar.
-//   floor    the floor of the mouth: a slab floor_thickness thick lingual of the lower gum, its
-//            top floor_depth below the lower occlusal plane, reaching 10 mm behind the arch.
+//   floor    the floor of the mouth: a slab floor_thickness thick lingual of the lower gum and
+//            reaching 1 mm under it (no seam for a fluid to fall through), its top floor_depth
+//            below the lower occlusal plane, reaching 10 mm behind the arch.
 //   tongue   four ellipsoid lobes on the midline skeleton (the joints), smooth-unioned, cut
 //            tongue_clearance inside the lower gum and above the floor and tongue_depth below
 //            the lower occlusal plane: the tongue at rest in the floor of the mouth.
