@@ -160,9 +160,9 @@ std::pair<std::vector<Vec3>, std::vector<double>> rates_without_walls(const Clou
     NeighbourLists pairs, wall_pairs;
     pairs.build(c.x, grid, 2 * s.h, box, true);
     wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * s.h, box);
-    std::vector<Vec3> a(c.x.size());
+    std::vector<Vec3> a(c.x.size()), drift(s.xsph > 0 ? c.x.size() : 0);
     std::vector<double> drho(c.x.size());
-    Rates r{a, drho, {}, {}, {}, {}, {}, {}};
+    Rates r{a, drho, drift, {}, {}, {}, {}, {}};
     RateWorkspace work;
     evaluate_rates({c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0}, SolidView{}, pairs, WallView{},
                    wall_pairs, s, r, work);
@@ -204,6 +204,31 @@ TEST(Rates, ParticlePairsConserveMomentum) {
         EXPECT_LT(norm(total), 1e-12 * norm(scale)) << kernel_name(k);
         EXPECT_GT(norm(scale), 0);
     }
+}
+
+TEST(Rates, VectorisedFluidPairsMatchThePairAtATimeLoop) {
+    // The plain fluid runs its pairs in vectorised blocks; with XSPH on (which only adds a drift)
+    // the same pairs run one at a time. The accelerations and density rates must be identical,
+    // bit for bit, with and without the fluid artificial viscosity, for both kernels, and with
+    // particles of different viscosities (the harmonic mean of eq. 2).
+    const Cloud c = random_cloud(512, 11);
+    for (KernelKind k : {KernelKind::cubic_spline, KernelKind::wendland_c2})
+        for (double alpha : {0.0, 0.05}) {
+            RateSettings s;
+            s.kernel = k;
+            s.h = 0.013;
+            s.spacing = 0.01;
+            s.sound_speed = 10;
+            s.fluid_alpha = alpha;
+            const auto [a_blocked, drho_blocked] = rates_without_walls(c, s);
+            s.xsph = 0.5;
+            const auto [a_scalar, drho_scalar] = rates_without_walls(c, s);
+            std::size_t differ = 0;
+            for (std::size_t i = 0; i < c.x.size(); ++i)
+                differ += !(a_blocked[i] == a_scalar[i]) || drho_blocked[i] != drho_scalar[i];
+            EXPECT_EQ(differ, 0u) << kernel_name(k) << ", alpha " << alpha;
+            EXPECT_GT(norm(a_blocked[lattice_centre]), 0);
+        }
 }
 
 TEST(Rates, UniformMotionHasNoViscousForceOrCompression) {

@@ -49,6 +49,14 @@ struct CubicSpline {
         const double t = 2 - q;
         return -sigma_over_h5 * 0.75 * t * t / q;
     }
+    // The same for q < 2 (the caller has tested the support), as selects that vectorise.
+    double gradient_factor_branchless(double r) const {
+        const double q = r * inv_h;
+        const double t = 2 - q;
+        const double inner = sigma_over_h5 * (-3 + 2.25 * q);
+        const double outer = -sigma_over_h5 * 0.75 * t * t / q;
+        return q < 1 ? inner : outer;
+    }
 };
 
 }  // namespace bolus

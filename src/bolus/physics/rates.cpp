@@ -134,6 +134,62 @@ inline void add_reaction(RateWorkspace::Accumulator& acc, std::uint32_t body, Ve
     }
 }
 
+// One particle's fluid pairs (eqs. 1-2, with the optional fluid artificial viscosity), in blocks:
+// the first loop computes each pair's two scalars (its eq. 1 term and eq. 2 bracket times F)
+// lane by lane, free of branches and of stores to other particles, so that it vectorises; the
+// second adds them to i and j. The same sums as the pair-at-a-time loop, in the same order.
+template <bool Periodic, SmoothingKernel K>
+inline void fluid_pairs_blocked(const K& kern, const RateWorkspace::PairState& si,
+                                std::span<const std::uint32_t> list,
+                                const RateWorkspace::PairState* state, const PeriodicBox& box,
+                                double cutoff2, double eta2, double xi, double h,
+                                double sound_speed, const ArtificialViscosity& fluid_av, Vec3& a_i,
+                                double& drho_i, Vec3* a, double* drho) {
+    constexpr std::size_t block = 64;
+    alignas(64) double rx[block], ry[block], rz[block], continuity[block], push[block];
+    const double av_alpha = fluid_av.alpha, av_beta = fluid_av.beta;
+    for (std::size_t start = 0; start < list.size(); start += block) {
+        const std::size_t len = std::min(block, list.size() - start);
+        const std::uint32_t* const jj = list.data() + start;
+        for (std::size_t k = 0; k < len; ++k) {
+            const Vec3 r = Periodic ? box.separation(si.x, state[jj[k]].x) : si.x - state[jj[k]].x;
+            rx[k] = r.x;
+            ry[k] = r.y;
+            rz[k] = r.z;
+        }
+#pragma omp simd
+        for (std::size_t k = 0; k < len; ++k) {
+            const RateWorkspace::PairState& sj = state[jj[k]];
+            const double r2 = rx[k] * rx[k] + ry[k] * ry[k] + rz[k] * rz[k];
+            const bool inside = r2 < cutoff2;
+            const double F = inside ? kern.gradient_factor_branchless(std::sqrt(r2)) : 0.0;
+            const double v_dot_r =
+                (si.v.x - sj.v.x) * rx[k] + (si.v.y - sj.v.y) * ry[k] + (si.v.z - sj.v.z) * rz[k];
+            const double mu_sum = si.mu + sj.mu;
+            const double mu_pair = si.mu == sj.mu ? 2 * si.mu
+                                   : mu_sum > 0   ? 4 * si.mu * sj.mu / mu_sum
+                                                  : 0.0;  // cleary_pair_viscosity
+            double bracket = momentum_bracket(si.p_over_rho2, sj.p_over_rho2, si.rho, sj.rho,
+                                              mu_pair, xi, v_dot_r, r2, eta2);
+            // Monaghan's term where the pair closes (zero with alpha = beta = 0).
+            const double mu_av = v_dot_r < 0 ? h * v_dot_r / (r2 + eta2) : 0.0;
+            bracket += (-av_alpha * sound_speed * mu_av + av_beta * mu_av * mu_av) /
+                       (0.5 * (si.rho + sj.rho));
+            continuity[k] = v_dot_r * F;
+            push[k] = bracket * F;
+        }
+        for (std::size_t k = 0; k < len; ++k) {
+            const std::uint32_t j = jj[k];
+            const double m_j = state[j].m;
+            drho_i += m_j * continuity[k];
+            drho[j] += si.m * continuity[k];
+            const Vec3 p{push[k] * rx[k], push[k] * ry[k], push[k] * rz[k]};
+            a_i -= m_j * p;
+            a[j] += si.m * p;
+        }
+    }
+}
+
 template <SmoothingKernel K, bool Periodic, bool Diffusion, bool Xsph, bool Solids>
 void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
               const NeighbourLists& pairs, const WallView& w, const NeighbourLists& wall_pairs,
@@ -265,62 +321,70 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
             RateWorkspace::SolidState ti{};
             if constexpr (Solids) ti = solid[i];
 
-            for (const std::uint32_t j : pairs.of(i)) {
-                const RateWorkspace::PairState& sj = state[j];
-                const Vec3 r = Periodic ? s.box.separation(si.x, sj.x) : si.x - sj.x;
-                const double r2 = norm2(r);
-                if (r2 >= cutoff2) continue;
-                const double F = kern.gradient_factor(std::sqrt(r2));  // grad_a W = r F
-                const Vec3 vij = si.v - sj.v;
-                const double v_dot_r = dot(vij, r);
-                // eq. 1, for both: v_ji . grad_b W_ba = v_ij . grad_a W_ab
-                const double continuity = v_dot_r * F;
-                bool i_takes = true, j_takes = true;
-                // Without solids, ti (unused) stands in and `solid` is not read.
-                const RateWorkspace::SolidState& tj = Solids ? solid[j] : ti;
-                if constexpr (Solids) {
-                    // Two solid particles that are not bonded (two bodies, or a broken bond)
-                    // and move apart: the opening gap relieves compression but puts neither
-                    // in tension, as the faces of a crack or two separating bodies.
-                    if (tension_free_separation && continuity < 0 && !(ti.fluid | tj.fluid) &&
-                        !bonded(ti, tj)) {
-                        i_takes = si.rho > p.rest_density[i];
-                        j_takes = sj.rho > p.rest_density[j];
+            if constexpr (!Solids && !Diffusion && !Xsph) {
+                // The plain fluid (eqs. 1-2): the pair arithmetic in blocks that vectorise
+                // (sqrt and divisions across SIMD lanes), then the scatter to j.
+                fluid_pairs_blocked<Periodic>(kern, si, pairs.of(i), state.data(), s.box, cutoff2,
+                                              eta2, xi, h, s.sound_speed, fluid_av, a_i, drho_i, a,
+                                              drho);
+            } else {
+                for (const std::uint32_t j : pairs.of(i)) {
+                    const RateWorkspace::PairState& sj = state[j];
+                    const Vec3 r = Periodic ? s.box.separation(si.x, sj.x) : si.x - sj.x;
+                    const double r2 = norm2(r);
+                    if (r2 >= cutoff2) continue;
+                    const double F = kern.gradient_factor(std::sqrt(r2));  // grad_a W = r F
+                    const Vec3 vij = si.v - sj.v;
+                    const double v_dot_r = dot(vij, r);
+                    // eq. 1, for both: v_ji . grad_b W_ba = v_ij . grad_a W_ab
+                    const double continuity = v_dot_r * F;
+                    bool i_takes = true, j_takes = true;
+                    // Without solids, ti (unused) stands in and `solid` is not read.
+                    const RateWorkspace::SolidState& tj = Solids ? solid[j] : ti;
+                    if constexpr (Solids) {
+                        // Two solid particles that are not bonded (two bodies, or a broken bond)
+                        // and move apart: the opening gap relieves compression but puts neither
+                        // in tension, as the faces of a crack or two separating bodies.
+                        if (tension_free_separation && continuity < 0 && !(ti.fluid | tj.fluid) &&
+                            !bonded(ti, tj)) {
+                            i_takes = si.rho > p.rest_density[i];
+                            j_takes = sj.rho > p.rest_density[j];
+                        }
                     }
-                }
-                if (i_takes) drho_i += sj.m * continuity;
-                if (j_takes) drho[j] += si.m * continuity;
-                if constexpr (Diffusion) {
-                    // delta-SPH (Antuono et al. 2010): delta h c sum_b V_b psi_ab . grad_a W,
-                    // psi_ab = 2 (rho_b - rho_a) (x_b - x_a) / (r^2 + eta^2): it diffuses,
-                    // lowering the denser particle of a pair (F < 0).
-                    const double d = -2 * diffusion * (sj.rho - si.rho) * r2 * F / (r2 + eta2);
-                    drho_i += sj.m / sj.rho * d;
-                    drho[j] -= si.m / si.rho * d;
-                }
-                if constexpr (Solids) {
-                    if (!(ti.fluid & tj.fluid)) {
-                        solid_pair(ti, tj, si, sj, static_cast<std::uint32_t>(i), j, r, r2, F, vij,
-                                   v_dot_r, a_i, a[j], grad_i, grad[j], moment_i,
-                                   correct_gradient ? moment[j] : no_moment);
-                        continue;
+                    if (i_takes) drho_i += sj.m * continuity;
+                    if (j_takes) drho[j] += si.m * continuity;
+                    if constexpr (Diffusion) {
+                        // delta-SPH (Antuono et al. 2010): delta h c sum_b V_b psi_ab . grad_a W,
+                        // psi_ab = 2 (rho_b - rho_a) (x_b - x_a) / (r^2 + eta^2): it diffuses,
+                        // lowering the denser particle of a pair (F < 0).
+                        const double d = -2 * diffusion * (sj.rho - si.rho) * r2 * F / (r2 + eta2);
+                        drho_i += sj.m / sj.rho * d;
+                        drho[j] -= si.m / si.rho * d;
                     }
-                }
-                // eq. 2: the bracket is symmetric in a and b, grad_b W_ba = -grad_a W_ab.
-                const double mu_pair =
-                    si.mu == sj.mu ? 2 * si.mu : cleary_pair_viscosity(si.mu, sj.mu);
-                double bracket = momentum_bracket(si.p_over_rho2, sj.p_over_rho2, si.rho, sj.rho,
-                                                  mu_pair, xi, v_dot_r, r2, eta2);
-                if (fluid_av.alpha > 0)
-                    bracket += monaghan_viscosity(v_dot_r, r2, eta2, h, s.sound_speed,
-                                                  0.5 * (si.rho + sj.rho), fluid_av);
-                const Vec3 push = (bracket * F) * r;
-                a_i -= sj.m * push;
-                a[j] += si.m * push;
-                if constexpr (Xsph) {
-                    const double wgt = 2 * kern.value(std::sqrt(r2)) / (si.rho + sj.rho);
-                    drift_i -= (sj.m * wgt) * vij;
-                    acc.drift[j] += (si.m * wgt) * vij;
+                    if constexpr (Solids) {
+                        if (!(ti.fluid & tj.fluid)) {
+                            solid_pair(ti, tj, si, sj, static_cast<std::uint32_t>(i), j, r, r2, F,
+                                       vij, v_dot_r, a_i, a[j], grad_i, grad[j], moment_i,
+                                       correct_gradient ? moment[j] : no_moment);
+                            continue;
+                        }
+                    }
+                    // eq. 2: the bracket is symmetric in a and b, grad_b W_ba = -grad_a W_ab.
+                    const double mu_pair =
+                        si.mu == sj.mu ? 2 * si.mu : cleary_pair_viscosity(si.mu, sj.mu);
+                    double bracket = momentum_bracket(si.p_over_rho2, sj.p_over_rho2, si.rho,
+                                                      sj.rho, mu_pair, xi, v_dot_r, r2, eta2);
+                    if (fluid_av.alpha > 0)
+                        bracket += monaghan_viscosity(v_dot_r, r2, eta2, h, s.sound_speed,
+                                                      0.5 * (si.rho + sj.rho), fluid_av);
+                    const Vec3 push = (bracket * F) * r;
+                    a_i -= sj.m * push;
+                    a[j] += si.m * push;
+                    if constexpr (Xsph) {
+                        const double wgt = 2 * kern.value(std::sqrt(r2)) / (si.rho + sj.rho);
+                        drift_i -= (sj.m * wgt) * vij;
+                        acc.drift[j] += (si.m * wgt) * vij;
+                    }
                 }
             }
 
