@@ -49,7 +49,15 @@ struct CubicSpline {
         const double t = 2 - q;
         return -sigma_over_h5 * 0.75 * t * t / q;
     }
-    // The same for q < 2 (the caller has tested the support), as selects that vectorise.
+    // value and gradient_factor for q < 2 (the caller has tested the support), as selects
+    // that vectorise.
+    double value_branchless(double r) const {
+        const double q = r * inv_h;
+        const double t = 2 - q;
+        const double inner = sigma_over_h3 * (1 - 1.5 * q * q + 0.75 * q * q * q);
+        const double outer = sigma_over_h3 * 0.25 * t * t * t;
+        return q < 1 ? inner : outer;
+    }
     double gradient_factor_branchless(double r) const {
         const double q = r * inv_h;
         const double t = 2 - q;

@@ -44,7 +44,13 @@ struct WendlandC2 {
         const double t = 1 - 0.5 * q;
         return sigma_over_h5 * (-5 * t * t * t);
     }
-    // The same for q < 2 (the caller has tested the support), without a branch.
+    // value and gradient_factor for q < 2 (the caller has tested the support), without a
+    // branch.
+    double value_branchless(double r) const {
+        const double q = r * inv_h;
+        const double t = 1 - 0.5 * q;
+        return sigma_over_h3 * t * t * t * t * (2 * q + 1);
+    }
     double gradient_factor_branchless(double r) const {
         const double q = r * inv_h;
         const double t = 1 - 0.5 * q;

@@ -134,6 +134,42 @@ inline void add_reaction(RateWorkspace::Accumulator& acc, std::uint32_t body, Ve
     }
 }
 
+// A block of one particle's pairs: the separations r_ab, and (kernel_terms) r^2 with the kernel's
+// gradient factor F and value W, zero outside the support.
+struct PairBlock {
+    static constexpr std::size_t size = 64;
+    alignas(64) double rx[size], ry[size], rz[size], r2[size], F[size], W[size];
+};
+
+template <bool Periodic>
+inline void separations(const Vec3& xi, const std::uint32_t* jj, std::size_t len,
+                        const RateWorkspace::PairState* state, const PeriodicBox& box,
+                        PairBlock& b) {
+    for (std::size_t k = 0; k < len; ++k) {
+        const Vec3 r = Periodic ? box.separation(xi, state[jj[k]].x) : xi - state[jj[k]].x;
+        b.rx[k] = r.x;
+        b.ry[k] = r.y;
+        b.rz[k] = r.z;
+    }
+}
+
+// Lane by lane, so that the square roots and the kernel's division vectorise.
+template <bool Periodic, SmoothingKernel K>
+inline void kernel_terms(const K& kern, const Vec3& xi, const std::uint32_t* jj, std::size_t len,
+                         const RateWorkspace::PairState* state, const PeriodicBox& box,
+                         double cutoff2, PairBlock& b) {
+    separations<Periodic>(xi, jj, len, state, box, b);
+#pragma omp simd
+    for (std::size_t k = 0; k < len; ++k) {
+        const double r2 = b.rx[k] * b.rx[k] + b.ry[k] * b.ry[k] + b.rz[k] * b.rz[k];
+        const bool inside = r2 < cutoff2;
+        const double r = std::sqrt(r2);
+        b.r2[k] = r2;
+        b.F[k] = inside ? kern.gradient_factor_branchless(r) : 0.0;
+        b.W[k] = inside ? kern.value_branchless(r) : 0.0;
+    }
+}
+
 // One particle's fluid pairs (eqs. 1-2, with the optional fluid artificial viscosity), in blocks:
 // the first loop computes each pair's two scalars (its eq. 1 term and eq. 2 bracket times F)
 // lane by lane, free of branches and of stores to other particles, so that it vectorises; the
@@ -145,18 +181,17 @@ inline void fluid_pairs_blocked(const K& kern, const RateWorkspace::PairState& s
                                 double cutoff2, double eta2, double xi, double h,
                                 double sound_speed, const ArtificialViscosity& fluid_av, Vec3& a_i,
                                 double& drho_i, Vec3* a, double* drho) {
-    constexpr std::size_t block = 64;
-    alignas(64) double rx[block], ry[block], rz[block], continuity[block], push[block];
+    PairBlock b;
+    double* const rx = b.rx;
+    double* const ry = b.ry;
+    double* const rz = b.rz;
+    double* const continuity = b.r2;  // the block's r^2 is not kept here: its room holds these
+    double* const push = b.F;
     const double av_alpha = fluid_av.alpha, av_beta = fluid_av.beta;
-    for (std::size_t start = 0; start < list.size(); start += block) {
-        const std::size_t len = std::min(block, list.size() - start);
+    for (std::size_t start = 0; start < list.size(); start += PairBlock::size) {
+        const std::size_t len = std::min(PairBlock::size, list.size() - start);
         const std::uint32_t* const jj = list.data() + start;
-        for (std::size_t k = 0; k < len; ++k) {
-            const Vec3 r = Periodic ? box.separation(si.x, state[jj[k]].x) : si.x - state[jj[k]].x;
-            rx[k] = r.x;
-            ry[k] = r.y;
-            rz[k] = r.z;
-        }
+        separations<Periodic>(si.x, jj, len, state, box, b);
 #pragma omp simd
         for (std::size_t k = 0; k < len; ++k) {
             const RateWorkspace::PairState& sj = state[jj[k]];
@@ -235,14 +270,13 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     auto solid_pair = [&](const RateWorkspace::SolidState& ti, const RateWorkspace::SolidState& tj,
                           const RateWorkspace::PairState& si, const RateWorkspace::PairState& sj,
                           std::uint32_t i, std::uint32_t j, const Vec3& r, double r2, double F,
-                          const Vec3& vij, double v_dot_r, Vec3& a_i, Vec3& a_j, Mat3& grad_i,
-                          Mat3& grad_j, SymTensor3& moment_i, SymTensor3& moment_j) {
+                          double W, const Vec3& vij, double v_dot_r, Vec3& a_i, Vec3& a_j,
+                          Mat3& grad_i, Mat3& grad_j, SymTensor3& moment_i, SymTensor3& moment_j) {
         if (bonded(ti, tj)) {
             // Bonded: eq. 6 with Gray's artificial stress and Monaghan's viscosity.
             SymTensor3 T = ti.stress + tj.stress;
             if (artificial_stress && (ti.tensile | tj.tensile)) {
-                const double f = artificial_stress_factor(kernel.value(std::sqrt(r2)), inverse_w_dx,
-                                                          stress_exponent);
+                const double f = artificial_stress_factor(W, inverse_w_dx, stress_exponent);
                 T += f * (artificial[i] + artificial[j]);
             }
             const double pi =
@@ -291,6 +325,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         // would be reloaded after every store to another particle's sums).
         const K kern = kernel;
         const double cutoff2 = support2;
+        PairBlock blk;  // the kernel terms of a block of a particle's pairs
         RateWorkspace::Accumulator& acc = sums[tid];
         acc.acceleration.assign(n, Vec3{});
         acc.density_rate.assign(n, 0.0);
@@ -328,62 +363,72 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                                               eta2, xi, h, s.sound_speed, fluid_av, a_i, drho_i, a,
                                               drho);
             } else {
-                for (const std::uint32_t j : pairs.of(i)) {
-                    const RateWorkspace::PairState& sj = state[j];
-                    const Vec3 r = Periodic ? s.box.separation(si.x, sj.x) : si.x - sj.x;
-                    const double r2 = norm2(r);
-                    if (r2 >= cutoff2) continue;
-                    const double F = kern.gradient_factor(std::sqrt(r2));  // grad_a W = r F
-                    const Vec3 vij = si.v - sj.v;
-                    const double v_dot_r = dot(vij, r);
-                    // eq. 1, for both: v_ji . grad_b W_ba = v_ij . grad_a W_ab
-                    const double continuity = v_dot_r * F;
-                    bool i_takes = true, j_takes = true;
-                    // Without solids, ti (unused) stands in and `solid` is not read.
-                    const RateWorkspace::SolidState& tj = Solids ? solid[j] : ti;
-                    if constexpr (Solids) {
-                        // Two solid particles that are not bonded (two bodies, or a broken bond)
-                        // and move apart: the opening gap relieves compression but puts neither
-                        // in tension, as the faces of a crack or two separating bodies.
-                        if (tension_free_separation && continuity < 0 && !(ti.fluid | tj.fluid) &&
-                            !bonded(ti, tj)) {
-                            i_takes = si.rho > p.rest_density[i];
-                            j_takes = sj.rho > p.rest_density[j];
+                // The kernel terms of a block of pairs first (vectorised), then the pairs.
+                const std::span<const std::uint32_t> list = pairs.of(i);
+                for (std::size_t start = 0; start < list.size(); start += PairBlock::size) {
+                    const std::size_t len = std::min(PairBlock::size, list.size() - start);
+                    kernel_terms<Periodic>(kern, si.x, list.data() + start, len, state.data(),
+                                           s.box, cutoff2, blk);
+                    for (std::size_t k = 0; k < len; ++k) {
+                        const std::uint32_t j = list[start + k];
+                        const RateWorkspace::PairState& sj = state[j];
+                        const double r2 = blk.r2[k];
+                        if (r2 >= cutoff2) continue;
+                        const Vec3 r{blk.rx[k], blk.ry[k], blk.rz[k]};
+                        const double F = blk.F[k];  // grad_a W = r F
+                        const double W = blk.W[k];
+                        const Vec3 vij = si.v - sj.v;
+                        const double v_dot_r = dot(vij, r);
+                        // eq. 1, for both: v_ji . grad_b W_ba = v_ij . grad_a W_ab
+                        const double continuity = v_dot_r * F;
+                        bool i_takes = true, j_takes = true;
+                        // Without solids, ti (unused) stands in and `solid` is not read.
+                        const RateWorkspace::SolidState& tj = Solids ? solid[j] : ti;
+                        if constexpr (Solids) {
+                            // Two solid particles that are not bonded (two bodies, or a broken
+                            // bond) and move apart: the opening gap relieves compression but puts
+                            // neither in tension, as the faces of a crack or two separating bodies.
+                            if (tension_free_separation && continuity < 0 &&
+                                !(ti.fluid | tj.fluid) && !bonded(ti, tj)) {
+                                i_takes = si.rho > p.rest_density[i];
+                                j_takes = sj.rho > p.rest_density[j];
+                            }
                         }
-                    }
-                    if (i_takes) drho_i += sj.m * continuity;
-                    if (j_takes) drho[j] += si.m * continuity;
-                    if constexpr (Diffusion) {
-                        // delta-SPH (Antuono et al. 2010): delta h c sum_b V_b psi_ab . grad_a W,
-                        // psi_ab = 2 (rho_b - rho_a) (x_b - x_a) / (r^2 + eta^2): it diffuses,
-                        // lowering the denser particle of a pair (F < 0).
-                        const double d = -2 * diffusion * (sj.rho - si.rho) * r2 * F / (r2 + eta2);
-                        drho_i += sj.m / sj.rho * d;
-                        drho[j] -= si.m / si.rho * d;
-                    }
-                    if constexpr (Solids) {
-                        if (!(ti.fluid & tj.fluid)) {
-                            solid_pair(ti, tj, si, sj, static_cast<std::uint32_t>(i), j, r, r2, F,
-                                       vij, v_dot_r, a_i, a[j], grad_i, grad[j], moment_i,
-                                       correct_gradient ? moment[j] : no_moment);
-                            continue;
+                        if (i_takes) drho_i += sj.m * continuity;
+                        if (j_takes) drho[j] += si.m * continuity;
+                        if constexpr (Diffusion) {
+                            // delta-SPH (Antuono et al. 2010): delta h c sum_b V_b psi_ab . grad_a
+                            // W, psi_ab = 2 (rho_b - rho_a) (x_b - x_a) / (r^2 + eta^2): it
+                            // diffuses, lowering the denser particle of a pair (F < 0).
+                            const double d =
+                                -2 * diffusion * (sj.rho - si.rho) * r2 * F / (r2 + eta2);
+                            drho_i += sj.m / sj.rho * d;
+                            drho[j] -= si.m / si.rho * d;
                         }
-                    }
-                    // eq. 2: the bracket is symmetric in a and b, grad_b W_ba = -grad_a W_ab.
-                    const double mu_pair =
-                        si.mu == sj.mu ? 2 * si.mu : cleary_pair_viscosity(si.mu, sj.mu);
-                    double bracket = momentum_bracket(si.p_over_rho2, sj.p_over_rho2, si.rho,
-                                                      sj.rho, mu_pair, xi, v_dot_r, r2, eta2);
-                    if (fluid_av.alpha > 0)
-                        bracket += monaghan_viscosity(v_dot_r, r2, eta2, h, s.sound_speed,
-                                                      0.5 * (si.rho + sj.rho), fluid_av);
-                    const Vec3 push = (bracket * F) * r;
-                    a_i -= sj.m * push;
-                    a[j] += si.m * push;
-                    if constexpr (Xsph) {
-                        const double wgt = 2 * kern.value(std::sqrt(r2)) / (si.rho + sj.rho);
-                        drift_i -= (sj.m * wgt) * vij;
-                        acc.drift[j] += (si.m * wgt) * vij;
+                        if constexpr (Solids) {
+                            if (!(ti.fluid & tj.fluid)) {
+                                solid_pair(ti, tj, si, sj, static_cast<std::uint32_t>(i), j, r, r2,
+                                           F, W, vij, v_dot_r, a_i, a[j], grad_i, grad[j], moment_i,
+                                           correct_gradient ? moment[j] : no_moment);
+                                continue;
+                            }
+                        }
+                        // eq. 2: the bracket is symmetric in a and b, grad_b W_ba = -grad_a W_ab.
+                        const double mu_pair =
+                            si.mu == sj.mu ? 2 * si.mu : cleary_pair_viscosity(si.mu, sj.mu);
+                        double bracket = momentum_bracket(si.p_over_rho2, sj.p_over_rho2, si.rho,
+                                                          sj.rho, mu_pair, xi, v_dot_r, r2, eta2);
+                        if (fluid_av.alpha > 0)
+                            bracket += monaghan_viscosity(v_dot_r, r2, eta2, h, s.sound_speed,
+                                                          0.5 * (si.rho + sj.rho), fluid_av);
+                        const Vec3 push = (bracket * F) * r;
+                        a_i -= sj.m * push;
+                        a[j] += si.m * push;
+                        if constexpr (Xsph) {
+                            const double wgt = 2 * W / (si.rho + sj.rho);
+                            drift_i -= (sj.m * wgt) * vij;
+                            acc.drift[j] += (si.m * wgt) * vij;
+                        }
                     }
                 }
             }
