@@ -60,3 +60,18 @@ TYPED_TEST(KernelTest, DerivativeMatchesFiniteDifference) {
         EXPECT_NEAR(k.gradient_factor(r) * r, k.derivative(r), 1e-9 * std::abs(k.value(0)) / k.h);
     }
 }
+
+TYPED_TEST(KernelTest, BranchlessFormsMatchInsideTheSupport) {
+    // The vectorised pair loops use the branch-free forms inside the support: the same values,
+    // to round-off (a vectorised loop may fuse the polynomial's multiply-adds differently).
+    const TypeParam k(0.3);
+    const double scale = std::abs(k.value(0)), slope = scale / (k.h * k.h);
+    for (double r = 1e-4; r < k.support(); r += 0.0037) {
+        EXPECT_NEAR(k.value_branchless(r), k.value(r), 1e-13 * scale) << "r = " << r;
+        EXPECT_NEAR(k.gradient_factor_branchless(r), k.gradient_factor(r), 1e-13 * slope)
+            << "r = " << r;
+    }
+    // Both branches of the cubic spline are exercised: just inside and just outside q = 1.
+    EXPECT_NEAR(k.value_branchless(0.999 * k.h), k.value(0.999 * k.h), 1e-13 * scale);
+    EXPECT_NEAR(k.value_branchless(1.001 * k.h), k.value(1.001 * k.h), 1e-13 * scale);
+}
