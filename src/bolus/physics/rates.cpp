@@ -181,12 +181,11 @@ inline void fluid_pairs_blocked(const K& kern, const RateWorkspace::PairState& s
                                 double cutoff2, double eta2, double xi, double h,
                                 double sound_speed, const ArtificialViscosity& fluid_av, Vec3& a_i,
                                 double& drho_i, Vec3* a, double* drho) {
-    PairBlock b;
-    double* const rx = b.rx;
-    double* const ry = b.ry;
-    double* const rz = b.rz;
-    double* const continuity = b.r2;  // the block's r^2 is not kept here: its room holds these
-    double* const push = b.F;
+    PairBlock b;  // only its separations are used here
+    const double* const rx = b.rx;
+    const double* const ry = b.ry;
+    const double* const rz = b.rz;
+    alignas(64) double continuity[PairBlock::size], push[PairBlock::size];
     const double av_alpha = fluid_av.alpha, av_beta = fluid_av.beta;
     for (std::size_t start = 0; start < list.size(); start += PairBlock::size) {
         const std::size_t len = std::min(PairBlock::size, list.size() - start);
