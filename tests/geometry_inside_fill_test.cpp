@@ -76,6 +76,29 @@ TEST(GeometryInside, LatticeParityAgreesWithWindingNumber) {
     EXPECT_GT(parity.size(), 1000u);
 }
 
+TEST(GeometryInside, RowsThroughVerticesAtAnInexactSpacingKeepTheirCrossings) {
+    // A mesh made on a grid aligned with the lattice has vertices on lattice rows. At a spacing
+    // with no exact binary form (0.3 mm, the paper's) lo / dx - 0.5 for such a vertex rounds to
+    // either side of the row, which must not drop the row from the triangle: it lost a
+    // crossing and the parity flipped along a whole span (saliva was seeded inside a gum).
+    // Boxes with their corners on rows, as in RaysThroughEdgesAndVerticesCountOnce: the rows
+    // on the low y and z faces are inside, those on the high faces outside.
+    const double dx = 0.3e-3;
+    int wrong = 0;
+    for (std::int64_t j0 = -90; j0 < -30; j0 += 7)
+        for (std::int64_t k0 = -60; k0 < 0; k0 += 5) {
+            const TriangleMesh box = make_box_mesh(
+                {0, lattice_coordinate(j0, dx), lattice_coordinate(k0, dx)},
+                {24 * dx, lattice_coordinate(j0 + 10, dx), lattice_coordinate(k0 + 10, dx)});
+            Box around = bounding_box(box);  // a margin: rows on its faces may round out of it
+            around.min -= Vec3{dx, dx, dx};
+            around.max += Vec3{dx, dx, dx};
+            const std::size_t n = lattice_points_inside(box, lattice_block(around, dx)).size();
+            wrong += n != 24u * 10u * 10u;
+        }
+    EXPECT_EQ(wrong, 0);
+}
+
 TEST(GeometryInside, RaysThroughEdgesAndVerticesCountOnce) {
     // Box corners sit exactly on lattice rows (dx = 1/8, nodes at odd sixteenths), so rows run
     // along the faces' diagonals and edges. The perturbed rays (y + eps, z + eps^2) put the

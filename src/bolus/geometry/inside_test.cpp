@@ -81,11 +81,15 @@ double crossing_x(const Vec3& a, const Vec3& b, const Vec3& c, const Point2& p) 
 
 // The lattice index range [first, last] of nodes whose coordinate lies in [lo, hi], clipped
 // to the block's range.
+// The rows a triangle's projection may cover: one more on each side than its bounding box's,
+// since a row through a vertex (a mesh made on a grid aligned with the lattice has many) can
+// round to either side of lo / dx - 0.5; the exact perturbed test then decides each row.
+// Without the margin such a row lost a crossing and its parity flipped along a whole span.
 std::pair<std::int64_t, std::int64_t> covered_nodes(double lo, double hi, double dx,
                                                     const LatticeRange& range) {
     const LatticeRange r = lattice_range(lo, hi, dx);
-    return {std::max(r.first, range.first),
-            std::min(r.first + r.count, range.first + range.count) - 1};
+    return {std::max(r.first - 1, range.first),
+            std::min(r.first + r.count + 1, range.first + range.count) - 1};
 }
 
 }  // namespace
