@@ -463,7 +463,8 @@ std::vector<CaseResult> rings_cases(CaseSize size) {
                        fmt::format("final {:+.2f} %, worst {:.2f} %", 100 * with.final_energy_error,
                                    100 * with.worst_energy_error)});
         // Gray's 0.3 does not hold off the tensile instability here (docs/validation.md, "Bars
-        // pulled in tension"); at 0.6 the rings come apart whole. Reported beside, not instead.
+        // pulled in tension"). At 0.6 the rings rebound whole, but whether one then parts in two
+        // turns on round-off (docs/validation.md). Reported beside, not instead.
         const RingsResult stronger = validate_rubber_rings(size, 0.6);
         out.push_back(
             {"rings", "pieces after rebound, artificial stress 0.6 (2 wanted)",
