@@ -241,6 +241,58 @@ TEST(Rates, VectorisedFluidPairsMatchThePairAtATimeLoop) {
         }
 }
 
+TEST(Rates, ShepardStressLetsAFreeSurfacedBlockTransmitItsStress) {
+    // A cubic lattice block (8 x 8 x 8, h = 1.3 dx) of one solid body at rest under a uniform
+    // uniaxial stress sigma_zz = -s: the force the upper half feels from the lower half, the sum
+    // of m_a a_a over the upper half (its internal pairs cancel), should be sigma_zz times the
+    // cross-section, 64 dx^2. The plain pair sum misses the partners beyond the four free side
+    // faces and transmits about a quarter of a spacing less along every edge (12 % less here);
+    // with shepard_stress the face layers' pairs are scaled by their Shepard sums and the block
+    // transmits all but 2 % (its four edges, whose scale is capped below their 1 / S; 0.998
+    // uncapped).
+    Cloud c = lattice_cloud();
+    const std::size_t n = c.x.size();
+    const double s0 = 1e4, dx = 0.01;
+    std::vector<std::int32_t> material(n, 0), body(n, 0);
+    std::vector<double> damage(n, 0.0), pressure(n, s0 / 3);
+    std::vector<Mat3> deviatoric(n);
+    for (Mat3& S : deviatoric) {
+        S(0, 0) = S(1, 1) = s0 / 3;
+        S(2, 2) = -2 * s0 / 3;
+    }
+    const SolidView sv{material, body, deviatoric, damage, {{50.0, 1e6}}};
+    const PeriodicBox box;
+    CellGrid grid, empty_grid;
+    grid.build(c.x, 2 * 0.013, box);
+    empty_grid.build({}, 1.0, box);
+    NeighbourLists pairs, wall_pairs;
+    pairs.build(c.x, grid, 2 * 0.013, box, true);
+    wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * 0.013, box);
+    auto transmitted = [&](bool shepard) {
+        RateSettings s;
+        s.h = 0.013;
+        s.spacing = dx;
+        s.sound_speed = 10;
+        s.gravity = {0, 0, 0};
+        s.artificial_stress.coefficient = 0;
+        s.shepard_stress = shepard;
+        std::vector<Vec3> a(n);
+        std::vector<double> drho(n);
+        std::vector<Mat3> dS(n);
+        Rates r{a, drho, {}, dS, {}, {}, {}, {}};
+        RateWorkspace work;
+        evaluate_rates({c.x, c.v, c.rho, pressure, c.m, c.mu, c.rho0}, sv, pairs, WallView{},
+                       wall_pairs, s, r, work);
+        double force = 0;
+        for (std::size_t i = 0; i < n; ++i)
+            if (c.x[i].z > 3.5 * dx) force += c.m[i] * a[i].z;
+        return force / (s0 * 64 * dx * dx);  // pushed up by the compressed half below
+    };
+    const double plain = transmitted(false), shepard = transmitted(true);
+    EXPECT_NEAR(plain, 0.88, 0.02);
+    EXPECT_NEAR(shepard, 0.982, 0.01);
+}
+
 TEST(Rates, UniformMotionHasNoViscousForceOrCompression) {
     // A lattice moving as a rigid translation at uniform pressure: no density change, and the
     // interior feels no force (the pressure sum over a full symmetric shell cancels).

@@ -31,6 +31,7 @@ void prepare_solid_state(const ParticleView& p, const SolidView& sv, const RateS
         RateWorkspace::SolidState st{};
         artificial[i] = SymTensor3{};
         st.volume = p.mass[i] / rho;
+        st.shepard_scale = 1;
         const std::int32_t mat = sv.material[i];
         if (mat < 0) {
             st.stress = SymTensor3::diagonal(-p.pressure[i] * inv_rho2);
@@ -61,16 +62,32 @@ inline bool bonded(const RateWorkspace::SolidState& a, const RateWorkspace::Soli
     return a.bond == b.bond && a.bond >= 0;
 }
 
-// Gray's R from the kernel-weighted mean of sigma / rho^2 over the particle and its bonded
-// neighbours (Shepard), instead of its own: the artificial stress then answers the tension a
-// body carries and not a particle-scale checkerboard, which at the paper's coefficient it pumps
-// (docs/validation.md, "A resting solid's stress noise").
+// The bonded neighbourhood sums of solid particle a, over a and its bonded partners b:
+// the Shepard sum S_a = sum_b V_b W_ab, and (with `smoothed_stress`) sum_b V_b W_ab sigma_b /
+// rho_b^2. From them, in one pass over the pairs:
+// - Gray's R from the Shepard mean of sigma / rho^2 instead of a's own (smoothed_stress): the
+//   artificial stress then answers the tension a body carries and not a particle-scale
+//   checkerboard, which at the paper's coefficient it pumps (docs/validation.md, "A resting
+//   solid's stress noise");
+// - 1 / S_a for shepard_stress, which scales a's share of its bonded pairs' stress. S is 1
+//   inside a body (0.997 on a cubic lattice for the cubic spline at h = 1.3 dx) and about 0.77
+//   on a flat free face, where a pair sum across any plane through the face layers misses the
+//   partners beyond the face: those layers carry the stress but transmit a quarter of a spacing
+//   less of it than the continuum (docs/validation.md, "Why free surfaces are soft").
+// The scale is capped at 1.3, a flat face's: edges and corners (sums of 0.45-0.6) stay short.
+// Scaled further, the pair forces are no longer the work-conjugates of the strain rates by
+// enough to pump energy: a coarse jelly bean resting on the teeth gained kinetic energy without
+// bound at a cap of 2 (1e-5 J by 0.24 s against 5e-8 J without the scaling) and grew slowly at
+// 1.5.
+constexpr double max_shepard_scale = 1.3;
+
 template <SmoothingKernel K>
-void smooth_artificial_stress(const K& kernel, const NeighbourLists& pairs,
-                              const std::vector<RateWorkspace::PairState>& state,
-                              const PeriodicBox& box, double support2, double coefficient,
-                              std::vector<RateWorkspace::SolidState>& solid,
-                              std::vector<SymTensor3>& artificial, RateWorkspace& work) {
+void bonded_neighbourhood_sums(const K& kernel, const NeighbourLists& pairs,
+                               const std::vector<RateWorkspace::PairState>& state,
+                               const PeriodicBox& box, double support2, bool smoothed_stress,
+                               double coefficient, bool shepard_stress,
+                               std::vector<RateWorkspace::SolidState>& solid,
+                               std::vector<SymTensor3>& artificial, RateWorkspace& work) {
     const std::size_t n = solid.size();
     const int threads = omp_get_max_threads();
     work.smoothed_stress.resize(threads);
@@ -82,14 +99,14 @@ void smooth_artificial_stress(const K& kernel, const NeighbourLists& pairs,
         const int tid = omp_get_thread_num();
         std::vector<SymTensor3>& sum = work.smoothed_stress[tid];
         std::vector<double>& weight = work.smoothing_weight[tid];
-        sum.assign(n, SymTensor3{});
+        sum.assign(smoothed_stress ? n : 0, SymTensor3{});
         weight.assign(n, 0.0);
 #pragma omp for schedule(static)
         for (long long ii = 0; ii < static_cast<long long>(n); ++ii) {
             const std::size_t i = static_cast<std::size_t>(ii);
             const RateWorkspace::SolidState& ti = solid[i];
             if (!(ti.bond >= 0)) continue;
-            sum[i] += (ti.volume * w0) * ti.stress;
+            if (smoothed_stress) sum[i] += (ti.volume * w0) * ti.stress;
             weight[i] += ti.volume * w0;
             for (const std::uint32_t j : pairs.of(i)) {
                 const RateWorkspace::SolidState& tj = solid[j];
@@ -99,9 +116,11 @@ void smooth_artificial_stress(const K& kernel, const NeighbourLists& pairs,
                 const double r2 = norm2(r);
                 if (r2 >= support2) continue;
                 const double W = kernel.value(std::sqrt(r2));
-                sum[i] += (tj.volume * W) * tj.stress;
+                if (smoothed_stress) {
+                    sum[i] += (tj.volume * W) * tj.stress;
+                    sum[j] += (ti.volume * W) * ti.stress;
+                }
                 weight[i] += tj.volume * W;
-                sum[j] += (ti.volume * W) * ti.stress;
                 weight[j] += ti.volume * W;
             }
         }
@@ -111,11 +130,14 @@ void smooth_artificial_stress(const K& kernel, const NeighbourLists& pairs,
         SymTensor3 s{};
         double w = 0;
         for (int t = 0; t < threads; ++t) {
-            s += work.smoothed_stress[t][i];
+            if (smoothed_stress) s += work.smoothed_stress[t][i];
             w += work.smoothing_weight[t][i];
         }
-        artificial[i] = artificial_stress((1 / w) * s, coefficient);
-        solid[i].tensile = !(artificial[i] == SymTensor3{});
+        if (smoothed_stress) {
+            artificial[i] = artificial_stress((1 / w) * s, coefficient);
+            solid[i].tensile = !(artificial[i] == SymTensor3{});
+        }
+        if (shepard_stress) solid[i].shepard_scale = std::min(1 / w, max_shepard_scale);
     });
 }
 
@@ -274,10 +296,11 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     sums.resize(threads);
     if constexpr (Solids) {
         prepare_solid_state(p, sv, s, work.solid, work.artificial_stress);
-        if (s.artificial_stress.coefficient > 0 && s.artificial_stress.smoothed)
-            smooth_artificial_stress(kernel, pairs, state, s.box, support2,
-                                     s.artificial_stress.coefficient, work.solid,
-                                     work.artificial_stress, work);
+        const bool smoothed = s.artificial_stress.coefficient > 0 && s.artificial_stress.smoothed;
+        if (smoothed || s.shepard_stress)
+            bonded_neighbourhood_sums(kernel, pairs, state, s.box, support2, smoothed,
+                                      s.artificial_stress.coefficient, s.shepard_stress, work.solid,
+                                      work.artificial_stress, work);
     }
     const RateWorkspace::SolidState* const solid = work.solid.data();
     const SymTensor3* const artificial = work.artificial_stress.data();
@@ -288,6 +311,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     const double inverse_w_dx = 1 / kernel.value(dx);
     const bool correct_gradient = s.gradient_correction;
     const bool tension_free_separation = s.tension_free_separation;
+    const bool shepard_stress = s.shepard_stress;
     const double h = s.h;
 
     // A pair with a solid in it (rates.hpp): adds to a_i, a_j and the velocity gradients.
@@ -306,6 +330,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
             const double pi =
                 monaghan_viscosity(v_dot_r, r2, eta2, h, 0.5 * (ti.sound_speed + tj.sound_speed),
                                    0.5 * (si.rho + sj.rho), av);
+            if (shepard_stress) T *= 0.5 * (ti.shepard_scale + tj.shepard_scale);
             const Vec3 push = F * (T * r - pi * r);  // (T - Pi I) . grad_a W
             a_i += sj.m * push;
             a_j -= si.m * push;

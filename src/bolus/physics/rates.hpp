@@ -83,6 +83,8 @@ struct RateSettings {
     // Solid pairs that are not bonded and move apart lower a density only while it is above
     // rho0 (rates.cpp): no tension across a crack or between two bodies.
     bool tension_free_separation = false;
+    // Bonded pairs' stress times (1/S_a + 1/S_b) / 2, S_a = sum_b V_b W_ab (rates.cpp).
+    bool shepard_stress = false;
     bool solid_wall_viscosity = true;  // solid-wall pairs in the artificial viscosity sum
 };
 
@@ -115,6 +117,7 @@ struct RateWorkspace {
         double contact;     // P+ / rho^2 for solids, P / rho^2 for fluid: unbonded pairs
         double sound_speed;
         double volume;         // m / rho
+        double shepard_scale;  // 1 / sum_b V_b W_ab over bonded b and itself, or 1
         std::int32_t bond;     // body of an intact solid particle; -1 fluid, -2 broken
         std::int16_t fluid;    // 1 for fluid
         std::int16_t tensile;  // 1 when its artificial stress is not zero

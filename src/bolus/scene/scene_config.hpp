@@ -223,6 +223,7 @@ struct SceneConfig {
     double solid_courant = 0.5;            // eq. 13's factor
     bool gradient_correction = true;       // the velocity gradient made exact for linear fields
     bool tension_free_separation = false;  // opening gaps relieve, never pull (rates.hpp)
+    bool shepard_stress = false;           // bonded pairs' stress over Shepard sums (rates.hpp)
     bool wall_viscosity = true;            // solid-wall pairs in the artificial viscosity (paper)
     double solid_min_density_ratio = 0.5;  // solid densities kept above this times rho0; 0 off
     int fragment_min_particles = 5;

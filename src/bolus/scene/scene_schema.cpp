@@ -857,6 +857,17 @@ Table build_scene_schema() {
                              "for linear fields (Randles & Libersky 1996): without it a free "
                              "surface is too soft (a compressed cylinder's stiffness is 0.93 E "
                              "instead of 1.01 E); false gives the paper's plain sums."));
+    add(solid, s::boolean("shepard_stress")
+                   .with_default(d.shepard_stress)
+                   .describe("Scale each bonded pair's stress term by the mean of the two "
+                             "particles' inverse Shepard sums 1 / sum_b V_b W_ab (over their "
+                             "bonded neighbours and themselves), so that the layers within a "
+                             "kernel support of a free surface, whose sums are short of 1, carry "
+                             "the stress the interior does (a normalisation in the manner of "
+                             "Randles & Libersky 1996). Without it a free surface transmits less "
+                             "force than its stress: a plate bends too easily, a squeezed "
+                             "cylinder pushes back too weakly. false: eq. 6 as the paper prints "
+                             "it."));
     add(solid, s::boolean("tension_free_separation")
                    .with_default(d.tension_free_separation)
                    .describe("Two solid particles that are not bonded (two bodies, or the two "
@@ -1012,6 +1023,7 @@ class Converter {
         c.solid_courant = sn.number("courant");
         c.gradient_correction = sn.boolean("gradient_correction");
         c.tension_free_separation = sn.boolean("tension_free_separation");
+        c.shepard_stress = sn.boolean("shepard_stress");
         c.wall_viscosity = sn.boolean("wall_viscosity");
         c.solid_min_density_ratio = sn.number("min_density_ratio");
         c.fragment_min_particles = static_cast<int>(sn.integer("fragment_min_particles"));

@@ -163,6 +163,7 @@ Simulation::Simulation(SceneConfig scene) : scene_(expand_mouth(std::move(scene)
     settings_.artificial_stress = s.artificial_stress;
     settings_.gradient_correction = s.gradient_correction;
     settings_.tension_free_separation = s.tension_free_separation;
+    settings_.shepard_stress = s.shepard_stress;
     settings_.solid_wall_viscosity = s.wall_viscosity;
     if (has_solids()) {
         for (const SolidMaterial& m : materials_)

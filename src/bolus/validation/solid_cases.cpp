@@ -110,11 +110,13 @@ CompressionResult validate_compression(CaseSize size, bool plastic) {
     s.walls.push_back(platen("ram", {-w, -w, length}, {w, w, length + 4 * dx}, speed));
     Simulation sim(s);
 
+    // The end layers, by particle id (the store is sorted spatially: slot i is not id i).
     const auto x0 = sim.particles()[sim.fields().position];
+    const auto id0 = sim.particles()[sim.fields().id];
     std::vector<char> bottom(x0.size(), 0), top(x0.size(), 0);
     for (std::size_t i = 0; i < x0.size(); ++i) {
-        bottom[i] = x0[i].z < dx;
-        top[i] = x0[i].z > length - dx;
+        bottom[id0[i]] = x0[i].z < dx;
+        top[id0[i]] = x0[i].z > length - dx;
     }
     const double gauge0 = mean_z(sim, top) - mean_z(sim, bottom);
     CompressionResult r;
