@@ -18,8 +18,9 @@ TEST(ValidationSolid, BrittleBar) {
     for (const CaseResult& r : brittle_bar_cases(CaseSize::quick)) expect_passes(r);
 }
 
-// Known failure, kept visible: the plate's period is about 20 % above the plane-strain
-// thin-plate value (the SPH plate is too soft in bending); see docs/validation.md.
+// Known failure, kept visible: the plate's period is 22-23 % above the plane-strain
+// thin-plate value (the SPH plate is too soft in bending: its free faces transmit less stress
+// than they carry), 13 % with solid_numerics.shepard_stress; see docs/validation.md.
 TEST(ValidationSolid, DISABLED_OscillatingPlate) {
     for (const CaseResult& r : plate_cases(CaseSize::quick)) expect_passes(r);
 }
@@ -45,7 +46,8 @@ TEST(ValidationSolid, DISABLED_RubberRingsReboundWholeAtArtificialStress06) {
     EXPECT_GT(r.right_velocity, 10);
 }
 
-// Known failure, kept visible: the force falls 6-12 % below sigma_y A0 L0 / L.
+// Known failure, kept visible: the force falls up to 15 % below sigma_y A0 L0 / L (8 % with
+// solid_numerics.shepard_stress; docs/validation.md, "Why free surfaces are soft").
 TEST(ValidationSolid, DISABLED_PlasticSqueeze) {
     expect_passes(plastic_squeeze_case(CaseSize::quick));
 }

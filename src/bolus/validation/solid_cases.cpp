@@ -72,7 +72,7 @@ double mean_z(const Simulation& sim, const std::vector<char>& member) {
 
 }  // namespace
 
-CompressionResult validate_compression(CaseSize size, bool plastic) {
+CompressionResult validate_compression(CaseSize size, bool plastic, bool shepard_stress) {
     const double dx = size == CaseSize::quick ? 0.5e-3 : 0.25e-3;
     const double radius = 6e-3, length = 12e-3;
     // A jelly-bean gel (MODEL.md experiment 2): K 3.15 MPa, G 1.17 MPa, rho 1200, Y 55.2 kPa.
@@ -89,6 +89,7 @@ CompressionResult validate_compression(CaseSize size, bool plastic) {
     SceneConfig s;
     s.name = plastic ? "plastic-compression" : "elastic-compression";
     s.source_file = "validation:" + s.name;
+    s.shepard_stress = shepard_stress;
     s.spacing = dx;
     s.gravity = {0, 0, 0};
     s.max_speed = speed;
@@ -319,7 +320,7 @@ namespace bolus {
 // Gray et al. (2001), sec. 5.1: a plate (L 0.2 m, H 0.02 m, rho 1000, E 2 MPa, nu 0.3975)
 // clamped at one end, started in its first bending mode (kL = 1.875) with the tip at V_f c0.
 // Plane strain (a slab periodic along z), so the thin-plate period uses E / (1 - nu^2).
-PlateResult validate_oscillating_plate(CaseSize size, double vf) {
+PlateResult validate_oscillating_plate(CaseSize size, double vf, bool shepard_stress) {
     const double L = 0.2, H = 0.02, rho = 1000, E = 2e6, nu = 0.3975;
     const double dx = H / (size == CaseSize::quick ? 6 : 10);
     SolidMaterial m;
@@ -331,6 +332,7 @@ PlateResult validate_oscillating_plate(CaseSize size, double vf) {
     SceneConfig s;
     s.name = "oscillating-plate";
     s.source_file = "validation:oscillating-plate";
+    s.shepard_stress = shepard_stress;
     s.spacing = dx;
     s.gravity = {0, 0, 0};
     s.max_speed = vf * c0;
@@ -444,6 +446,13 @@ std::vector<CaseResult> plate_cases(CaseSize size) {
                         p.period, p.half_periods, p.theory_period, 1e3 * p.max_amplitude,
                         p.fragments, p.particles, p.steps)));
     }
+    // The option beyond the paper that answers the plate's softness (docs/validation.md, "Why
+    // free surfaces are soft"), reported beside the paper's form.
+    const PlateResult p = validate_oscillating_plate(size, 0.05, true);
+    out.push_back(relative(
+        "plate", "with shepard_stress: period at V_f = 0.05", p.period, p.theory_period, 10,
+        fmt::format("period {:.4f} s over {} half periods, theory {:.4f} s; {} fragment(s)",
+                    p.period, p.half_periods, p.theory_period, p.fragments)));
     return out;
 }
 
@@ -507,8 +516,8 @@ CaseResult elastic_squeeze_case(CaseSize size) {
                                 k, k_ref, slope(travel, force), c.particles, c.steps));
 }
 
-CaseResult plastic_squeeze_case(CaseSize size) {
-    const CompressionResult c = validate_compression(size, true);
+CaseResult plastic_squeeze_case(CaseSize size, bool shepard_stress) {
+    const CompressionResult c = validate_compression(size, true, shepard_stress);
     double worst = 0, at = 0;
     for (const auto& q : c.samples) {
         const double reduction = q.travel / c.length;
@@ -521,7 +530,8 @@ CaseResult plastic_squeeze_case(CaseSize size) {
         }
     }
     return {"plastic-squeeze",
-            "force vs sigma_y A0 L0 / L, 3-30 % reduction",
+            shepard_stress ? "with shepard_stress: force vs sigma_y A0 L0 / L, 3-30 %"
+                           : "force vs sigma_y A0 L0 / L, 3-30 % reduction",
             worst,
             5,
             "%",
@@ -572,7 +582,10 @@ std::vector<CaseResult> validate_solids(CaseSize size) {
           guarded_cases("elastic squeeze",
                         [&] { return std::vector<CaseResult>{elastic_squeeze_case(size)}; }),
           guarded_cases("plastic squeeze",
-                        [&] { return std::vector<CaseResult>{plastic_squeeze_case(size)}; }),
+                        [&] {
+                            return std::vector<CaseResult>{plastic_squeeze_case(size, false),
+                                                           plastic_squeeze_case(size, true)};
+                        }),
           guarded_cases("brittle bar", [&] { return brittle_bar_cases(size); })})
         out.insert(out.end(), group.begin(), group.end());
     return out;

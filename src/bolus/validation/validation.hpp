@@ -66,7 +66,8 @@ struct CompressionResult {
     std::size_t particles = 0;
     long long steps = 0;
 };
-CompressionResult validate_compression(CaseSize size, bool plastic);
+// `shepard_stress`: with solid_numerics.shepard_stress on (off in the shipped cases' own rows).
+CompressionResult validate_compression(CaseSize size, bool plastic, bool shepard_stress = false);
 
 // A brittle bar (20 x 4 x 4 mm, the candy's material) pulled apart at a strain rate of 5 /s.
 struct BrittleBarResult {
@@ -91,14 +92,15 @@ struct PlateResult {
     std::size_t fragments = 0, particles = 0;
     long long steps = 0;
 };
-PlateResult validate_oscillating_plate(CaseSize size, double vf);
+PlateResult validate_oscillating_plate(CaseSize size, double vf, bool shepard_stress = false);
 
 // The solid cases with their verdicts, by group, and all of them (`bolus validate solid`).
-std::vector<CaseResult> plate_cases(CaseSize size);        // period at V_f 0.05 and 0.01
-std::vector<CaseResult> rings_cases(CaseSize size);        // pieces, momentum, energy, ablation
-CaseResult elastic_squeeze_case(CaseSize size);            // slope vs E A0 / L0
-CaseResult plastic_squeeze_case(CaseSize size);            // force vs sigma_y A0 L0 / L
-std::vector<CaseResult> brittle_bar_cases(CaseSize size);  // load vs k, pieces, same seed
+std::vector<CaseResult> plate_cases(CaseSize size);  // period at V_f 0.05 and 0.01
+std::vector<CaseResult> rings_cases(CaseSize size);  // pieces, momentum, energy, ablation
+CaseResult elastic_squeeze_case(CaseSize size);      // slope vs E A0 / L0
+CaseResult plastic_squeeze_case(CaseSize size,
+                                bool shepard_stress = false);  // F vs sigma_y A0 L0/L
+std::vector<CaseResult> brittle_bar_cases(CaseSize size);      // load vs k, pieces, same seed
 std::vector<CaseResult> validate_solids(CaseSize size);
 
 // All cases of a group ("fluid"); throws InputError for an unknown group.
