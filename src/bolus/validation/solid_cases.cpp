@@ -435,24 +435,25 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
 }  // namespace
 
 std::vector<CaseResult> plate_cases(CaseSize size) {
+    // The paper's form at both amplitudes, and at V_f = 0.05 the option beyond the paper that
+    // answers the plate's softness (docs/validation.md, "Why free surfaces are soft").
+    struct Variant {
+        double vf;
+        bool shepard_stress;
+    };
     std::vector<CaseResult> out;
-    for (double vf : {0.05, 0.01}) {
-        const PlateResult p = validate_oscillating_plate(size, vf);
+    for (const Variant v : {Variant{0.05, false}, Variant{0.01, false}, Variant{0.05, true}}) {
+        const PlateResult p = validate_oscillating_plate(size, v.vf, v.shepard_stress);
         out.push_back(relative(
-            "plate", fmt::format("period at V_f = {} vs thin-plate theory", vf), p.period,
-            p.theory_period, vf > 0.02 ? 10 : 5,
+            "plate",
+            fmt::format("{}period at V_f = {} vs thin-plate theory",
+                        v.shepard_stress ? "with shepard_stress: " : "", v.vf),
+            p.period, p.theory_period, v.vf > 0.02 ? 10 : 5,
             fmt::format("period {:.4f} s over {} half periods, theory {:.4f} s (E/(1-nu^2)); tip "
                         "amplitude {:.1f} mm; {} fragment(s); {} particles, {} steps",
                         p.period, p.half_periods, p.theory_period, 1e3 * p.max_amplitude,
                         p.fragments, p.particles, p.steps)));
     }
-    // The option beyond the paper that answers the plate's softness (docs/validation.md, "Why
-    // free surfaces are soft"), reported beside the paper's form.
-    const PlateResult p = validate_oscillating_plate(size, 0.05, true);
-    out.push_back(relative(
-        "plate", "with shepard_stress: period at V_f = 0.05", p.period, p.theory_period, 10,
-        fmt::format("period {:.4f} s over {} half periods, theory {:.4f} s; {} fragment(s)",
-                    p.period, p.half_periods, p.theory_period, p.fragments)));
     return out;
 }
 

@@ -95,7 +95,7 @@ struct PlateResult {
 PlateResult validate_oscillating_plate(CaseSize size, double vf, bool shepard_stress = false);
 
 // The solid cases with their verdicts, by group, and all of them (`bolus validate solid`).
-std::vector<CaseResult> plate_cases(CaseSize size);  // period at V_f 0.05 and 0.01
+std::vector<CaseResult> plate_cases(CaseSize size);  // period at V_f 0.05, 0.01; 0.05 Shepard
 std::vector<CaseResult> rings_cases(CaseSize size);  // pieces, momentum, energy, ablation
 CaseResult elastic_squeeze_case(CaseSize size);      // slope vs E A0 / L0
 CaseResult plastic_squeeze_case(CaseSize size,
