@@ -2,10 +2,13 @@
 // time-step rule, and the pair sums (momentum conservation, rest state).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 #include <utility>
 #include <vector>
 
+#include "bolus/integrate/predictor_corrector.hpp"
 #include "bolus/physics/fluid_pair.hpp"
 #include "bolus/physics/rates.hpp"
 #include "bolus/physics/tait.hpp"
@@ -108,6 +111,33 @@ TEST(TimeStep, ViscousLimitOfEq5) {
     EXPECT_NEAR(viscous_courant_step(0.01, 0, 4.963, 1.0, 1000, 0.5),
                 0.5 * 0.01 / (2 * 4.963 * 1.0 / (0.01 * 1000)), 1e-15);
     EXPECT_NEAR(force_step(0.01, 100), 0.25 * 0.01, 1e-15);
+    // The viscous diffusion limit h^2 rho / (8 xi mu), half of eq. 5's viscous limit.
+    EXPECT_NEAR(viscous_diffusion_step(0.01, 4.963, 1.0, 1000), 0.01 * 0.01 * 1000 / (8 * 4.963),
+                1e-15);
+    EXPECT_EQ(viscous_diffusion_step(0.01, 4.963, 0, 1000),
+              std::numeric_limits<double>::infinity());
+}
+
+// The predictor-corrector damps v' = -lambda v stably only for lambda dt < 2/3, the bound the
+// viscous diffusion limit keeps a margin from (physics/time_step.hpp).
+TEST(TimeStep, PredictorCorrectorDampsDecayBelowTwoThirds) {
+    auto amplitude_after = [](double lambda_dt) {
+        std::vector<Vec3> x{{0, 0, 0}}, v{{1, 0, 0}}, a{{-lambda_dt, 0, 0}}, a_prev = a;
+        std::vector<double> rho{1}, d{0}, d_prev{0};
+        std::vector<Vec3> xh(1), vh(1);
+        std::vector<double> rhoh(1);
+        for (int step = 0; step < 400; ++step) {
+            const IntegratorState s{x, v, rho, a, d, a_prev, d_prev};
+            predict_half_step(s, HalfStep{xh, vh, rhoh}, 1.0);
+            a_prev = a;
+            a[0] = -lambda_dt * vh[0];  // the rate at the half step, dt = 1
+            correct_full_step(IntegratorState{x, v, rho, a, d, a_prev, d_prev}, 1.0, {});
+        }
+        return std::abs(v[0].x);
+    };
+    EXPECT_LT(amplitude_after(0.45), 1e-6);  // the limit's lambda dt
+    EXPECT_LT(amplitude_after(0.64), 1e-1);
+    EXPECT_GT(amplitude_after(0.70), 1e3);  // eq. 5's 0.80 is beyond it
 }
 
 namespace {

@@ -307,3 +307,51 @@ TEST(Simulation, PartingBodiesPutNeitherInTension) {
     EXPECT_GE(with_rule, -1e-9);
     EXPECT_LT(without, -100.0);  // Pa: K = 1e5 Pa, a density drop of 0.1 % is -100 Pa
 }
+
+// Where the viscosity dominates the time step (2 xi mu / (h rho) >> c), eq. 5 alone gave
+// lambda dt = 0.8 for the viscous term's checkerboard mode, beyond the predictor-corrector's
+// bound of 2/3, and the mode grew from round-off by about 15 % a step until the lattice broke up
+// (physics/time_step.hpp). A periodic block of a very viscous fluid, nudged by a small random
+// velocity, must lose kinetic energy step after step.
+TEST(Simulation, ViscousFluidAtItsOwnTimeStepDecaysInsteadOfGrowing) {
+    SceneConfig s;
+    s.name = "viscous-block";
+    s.source_file = "test";
+    s.spacing = 1e-3;
+    s.gravity = {0, 0, 0};
+    s.max_speed = 0.01;  // c = 0.1 m/s against 2 xi mu / (h rho) = 7.6 m/s
+    s.domain_min = {0, 0, 0};
+    s.domain_max = {0.008, 0.008, 0.008};
+    s.periodic = {true, true, true};
+    FluidConfig f;
+    f.name = "syrup";
+    f.viscosity = 1.0;
+    f.hydrostatic_start = false;
+    f.region.kind = ShapeConfig::Kind::box;
+    f.region.min = s.domain_min;
+    f.region.max = s.domain_max;
+    s.fluids.push_back(f);
+    Simulation sim(s);
+    auto v = sim.particles()[sim.fields().velocity];
+    ASSERT_EQ(v.size(), 512u);
+    std::uint64_t state = 12345;  // a fixed pseudo-random nudge, 1 mm/s at most
+    for (Vec3& vi : v)
+        for (int a = 0; a < 3; ++a) {
+            state = state * 6364136223846793005ull + 1442695040888963407ull;
+            vi[a] = 1e-3 * (static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5);
+        }
+    Vec3 mean{};  // without a drift, which no viscosity removes
+    for (const Vec3& vi : v) mean += vi / static_cast<double>(v.size());
+    for (Vec3& vi : v) vi -= mean;
+    auto kinetic = [&] {
+        double e = 0;
+        for (const Vec3& vi : sim.particles()[sim.fields().velocity]) e += norm2(vi);
+        return e;
+    };
+    const double start = kinetic();
+    for (int k = 0; k < 300; ++k) sim.step();
+    EXPECT_LT(kinetic(), 1e-3 * start);
+    const auto rho = sim.particles()[sim.fields().density];
+    const auto [lo, hi] = std::minmax_element(rho.begin(), rho.end());
+    EXPECT_LT(*hi - *lo, 1.0);  // kg/m^3: the lattice held
+}

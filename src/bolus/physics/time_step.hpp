@@ -2,9 +2,23 @@
 // (Monaghan 1992, eq. 10.3) that also covers the wall penalty's stiffness:
 //
 //   dt_a = courant * h / (c + 2 xi mu_a / (h rho_a))             (5), courant = 0.5
+//   dt_v = h^2 rho_a / (8 xi mu_a)                               viscous diffusion, below
 //   dt_f = 0.25 sqrt(h / |a_a|)
 //   dt_w = 0.5 r0 / sqrt(D (p1 - p2))   when there are walls (physics/wall_penalty.hpp)
-//   dt   = min(dt_w, min over a of min(dt_a, dt_f))
+//   dt   = min(dt_w, min over a of min(dt_a, dt_v, dt_f))
+//
+// Why dt_v: where the viscosity dominates (2 xi mu / (h rho) >> c), eq. 5 tends to
+// 0.25 h^2 rho / (xi mu), and that is unstable with this integrator. Eq. 2's viscous term on a
+// cubic lattice has its fastest-decaying mode at the grid's shortest wavelength, a
+// checkerboard along one axis, with rate lambda_max = 3.19 xi nu / h^2 (cubic spline, h = 1.3
+// dx; 3.02-3.21 for h / dx 1.2-1.5; the Wendland C2 3.5-3.6; lattice sums over the Brillouin
+// zone). Monaghan's predictor-corrector with extrapolated rates (integrate/
+// predictor_corrector.hpp) damps v' = -lambda v stably only for lambda dt < 2/3 (the roots
+// of its three-step recurrence), so dt must stay below 0.19-0.21 h^2 / (xi nu): eq. 5 gives
+// lambda dt = 0.80, and a Poiseuille channel at 32 layers grew a checkerboard from round-off
+// at 1.15 a step until the lattice broke up (measured: stable at lambda dt = 0.63, unstable at
+// 0.71). dt_v = h^2 / (8 xi nu) keeps lambda dt at 0.40-0.45, about 60 % of the bound. It only
+// binds for viscous flows at a fine spacing: the saliva's step is eq. 5's, 2.5 times shorter.
 #pragma once
 
 #include <algorithm>
@@ -16,6 +30,10 @@ namespace bolus {
 inline double viscous_courant_step(double h, double c, double xi, double mu, double rho,
                                    double courant) {
     return courant * h / (c + 2 * xi * mu / (h * rho));
+}
+
+inline double viscous_diffusion_step(double h, double xi, double mu, double rho) {
+    return mu > 0 ? h * h * rho / (8 * xi * mu) : std::numeric_limits<double>::infinity();
 }
 
 inline double force_step(double h, double acceleration_magnitude) {

@@ -816,7 +816,8 @@ double Simulation::next_time_step() const {
     const double c = sound_speed_, h = h_, courant = scene_.courant;
     // min over particles as max of the inverse, which parallel_max provides.
     const double inverse = parallel_max(rho.size(), 0.0, [&](std::size_t i) {
-        const double viscous = viscous_courant_step(h, c, xi, mu[i], rho[i], courant);  // eq. 5
+        const double viscous = std::min(viscous_courant_step(h, c, xi, mu[i], rho[i], courant),
+                                        viscous_diffusion_step(h, xi, mu[i], rho[i]));
         const double force = force_step(h, norm(a[i]));
         return 1.0 / std::min(viscous, force);
     });
