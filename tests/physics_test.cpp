@@ -323,6 +323,73 @@ TEST(Rates, ShepardStressLetsAFreeSurfacedBlockTransmitItsStress) {
     EXPECT_NEAR(shepard, 0.982, 0.01);
 }
 
+// The power of a solid's stress forces, sum_a m_a v_a . a_a, must be minus the rate of its elastic
+// energy, sum_a m_a (P_a / rho_a^2 d rho_a / dt + S_a : D_a / rho_a), for the pair sums to
+// neither make nor destroy energy (with S_a : D_a = S_a : dS_a / dt / (2 G), the Jaumann rate's
+// spin part being orthogonal to S). A lattice block with free faces, random velocities, pressures
+// and deviatoric stresses, no artificial viscosity or stress: the paper's plain sums (eqs. 1, 6,
+// 11-12) balance to round-off; the M^{-1}-corrected gradient, the default, does not, by about
+// 1 % of the terms here (docs/validation.md, "Work-conjugate Shepard sums, tried").
+TEST(Rates, PlainSolidSumsAreWorkConjugateAndTheCorrectedGradientIsNot) {
+    Cloud c = lattice_cloud();
+    const std::size_t n = c.x.size();
+    const double G = 1e6;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<std::int32_t> material(n, 0), body(n, 0);
+    std::vector<double> damage(n, 0.0), pressure(n);
+    std::vector<Mat3> deviatoric(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        c.v[i] = {0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)};
+        pressure[i] = 1e4 * u(rng);
+        Mat3 S;
+        for (int a = 0; a < 3; ++a)
+            for (int b = a; b < 3; ++b) S(a, b) = S(b, a) = 1e4 * u(rng);
+        const double mean = (S(0, 0) + S(1, 1) + S(2, 2)) / 3;
+        for (int a = 0; a < 3; ++a) S(a, a) -= mean;
+        deviatoric[i] = S;
+    }
+    const SolidView sv{material, body, deviatoric, damage, {{50.0, G}}};
+    const PeriodicBox box;
+    CellGrid grid, empty_grid;
+    grid.build(c.x, 2 * 0.013, box);
+    empty_grid.build({}, 1.0, box);
+    NeighbourLists pairs, wall_pairs;
+    pairs.build(c.x, grid, 2 * 0.013, box, true);
+    wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * 0.013, box);
+    auto imbalance = [&](bool corrected) {
+        RateSettings s;
+        s.h = 0.013;
+        s.spacing = 0.01;
+        s.sound_speed = 10;
+        s.gravity = {0, 0, 0};
+        s.artificial_stress.coefficient = 0;
+        s.artificial_viscosity = {0.0, 0.0};
+        s.gradient_correction = corrected;
+        std::vector<Vec3> a(n);
+        std::vector<double> drho(n);
+        std::vector<Mat3> dS(n);
+        Rates r{a, drho, {}, dS, {}, {}, {}, {}};
+        RateWorkspace work;
+        evaluate_rates({c.x, c.v, c.rho, pressure, c.m, c.mu, c.rho0}, sv, pairs, WallView{},
+                       wall_pairs, s, r, work);
+        double kinetic = 0, elastic = 0, scale = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double rho = c.rho[i];
+            kinetic += c.m[i] * dot(c.v[i], a[i]);
+            double s_ds = 0;
+            for (int x = 0; x < 3; ++x)
+                for (int y = 0; y < 3; ++y) s_ds += deviatoric[i](x, y) * dS[i](x, y);
+            const double e = c.m[i] * (pressure[i] / (rho * rho) * drho[i] + s_ds / (2 * G * rho));
+            elastic += e;
+            scale += std::abs(e);
+        }
+        return std::abs(kinetic + elastic) / scale;
+    };
+    EXPECT_LT(imbalance(false), 1e-12);
+    EXPECT_GT(imbalance(true), 1e-3);
+}
+
 TEST(Rates, UniformMotionHasNoViscousForceOrCompression) {
     // A lattice moving as a rigid translation at uniform pressure: no density change, and the
     // interior feels no force (the pressure sum over a full symmetric shell cancels).
