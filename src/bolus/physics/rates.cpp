@@ -212,6 +212,29 @@ inline void wall_viscous_terms(const Vec3 v_i, double rho_i, double rho0_i, doub
     }
 }
 
+// Monaghan's viscosity (eq. 6's Pi) between a solid particle and a block of wall samples, each a
+// particle of the solid's rest density rho0_i moving with the wall (mass rho0_i A_k dx): the
+// factor of r_ik in the acceleration, -m_k Pi_ik F, zero where the pair opens (v . r >= 0) and
+// outside the support (F = 0). Lane by lane, without branches, so that it vectorises: a branch per
+// sample on the sign of v . r is taken at random and cost more than the arithmetic.
+inline void wall_artificial_viscosity_terms(const Vec3 v_i, double rho_i, double rho0_i, double dx,
+                                            double h, double c, double eta2, ArtificialViscosity av,
+                                            const std::uint32_t* kk, std::size_t len,
+                                            const Vec3* velocity, const double* area,
+                                            const PairBlock& b, double* factor) {
+    const double rho_ab = 0.5 * (rho_i + rho0_i);
+#pragma omp simd
+    for (std::size_t k = 0; k < len; ++k) {
+        const Vec3 vk = velocity[kk[k]];
+        const double m_k = rho0_i * area[kk[k]] * dx;
+        const double v_dot_r =
+            (v_i.x - vk.x) * b.rx[k] + (v_i.y - vk.y) * b.ry[k] + (v_i.z - vk.z) * b.rz[k];
+        const double mu = v_dot_r < 0 ? h * v_dot_r / (b.r2[k] + eta2) : 0.0;  // monaghan_viscosity
+        const double pi = (-av.alpha * c * mu + av.beta * mu * mu) / rho_ab;
+        factor[k] = -(m_k * pi * b.F[k]);
+    }
+}
+
 // One particle's fluid pairs (eqs. 1-2, with the optional fluid artificial viscosity), in blocks:
 // the first loop computes each pair's two scalars (its eq. 1 term and eq. 2 bracket times F)
 // lane by lane, free of branches and of stores to other particles, so that it vectorises; the
@@ -491,7 +514,9 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
             const double rho0_i = p.rest_density[i];
             double wall_viscosity = 2 * si.mu;  // 4 mu mu / (mu + mu)
             PenaltyParams penalty = s.penalty;
+            bool solid_wall_av = false;
             if constexpr (Solids) {
+                solid_wall_av = !ti.fluid && s.solid_wall_viscosity;
                 if (!ti.fluid) {
                     // Frictionless contact, the penalty at the solid's own sound speed.
                     wall_viscosity = 0;
@@ -517,6 +542,13 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 if (wall_viscosity > 0)
                     wall_viscous_terms(si.v, si.rho, rho0_i, dx, xi * wall_viscosity, eta2, kk, len,
                                        wall_v, wall_area, blk, wall_viscous);
+                if (solid_wall_av)
+                    wall_artificial_viscosity_terms(si.v, si.rho, rho0_i, dx, h, ti.sound_speed,
+                                                    eta2, av, kk, len, wall_v, wall_area, blk,
+                                                    wall_viscous);
+                // Samples outside the support (listed within the skin) add zeros: F = 0, and the
+                // penalty's range lies inside the support. Testing r^2 would be a branch taken
+                // at random, dearer than the zeros.
                 for (std::size_t kb = 0; kb < len; ++kb) {
                     const std::uint32_t k = kk[kb];
                     const double r2 = blk.r2[kb];
@@ -564,24 +596,11 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                             a_wall -= (pv.potential * w.area[k] * w2_slope) * t_hat;
                         }
                     }
-                    if (wall_viscosity > 0) a_wall += wall_viscous[kb] * r;
-                    if constexpr (Solids) {
-                        // The paper's solid-wall pairs in eq. 6's viscous sum: Monaghan's
-                        // artificial viscosity with the wall sample as a particle of the solid's
-                        // rest density moving with the wall. It damps the approach (a food does not
-                        // bounce off a tooth); sliding stays free (Pi is zero for v . r >= 0).
-                        if (!ti.fluid && s.solid_wall_viscosity) {
-                            const double v_dot_r = dot(si.v - w.velocity[k], r);
-                            if (v_dot_r < 0) {
-                                const double F = blk.F[kb];
-                                const double m_k = rho0_i * w.area[k] * dx;
-                                const double pi =
-                                    monaghan_viscosity(v_dot_r, r2, eta2, h, ti.sound_speed,
-                                                       0.5 * (si.rho + rho0_i), av);
-                                a_wall -= (m_k * pi * F) * r;
-                            }
-                        }
-                    }
+                    // Eq. 2's viscous term against the wall (fluid), or the paper's solid-wall
+                    // pairs in eq. 6's viscous sum (solid): Monaghan's artificial viscosity, which
+                    // damps the approach (a food does not bounce off a tooth) and leaves sliding
+                    // free (Pi is zero for v . r >= 0).
+                    if (wall_viscosity > 0 || solid_wall_av) a_wall += wall_viscous[kb] * r;
                     a_i += a_wall;
                     // The reaction on the wall body, summed here and added to the thread's totals
                     // once per body and particle: a write per pair would bounce the totals' cache
