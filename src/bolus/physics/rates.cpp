@@ -398,10 +398,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         const K kern = kernel;
         const double cutoff2 = support2;
         PairBlock blk;  // the kernel terms of a block of a particle's pairs
-        alignas(64) double wall_viscous[PairBlock::size];    // wall_viscous_terms of a block
-        alignas(64) double wall_distance[PairBlock::size];   // r . n of a block's wall samples
-        alignas(64) std::uint8_t in_range[PairBlock::size];  // within the penalty's range
-        const double range = s.penalty.range;
+        alignas(64) double wall_viscous[PairBlock::size];  // wall_viscous_terms of a block
         const Vec3* const wall_x = w.position.data();
         const Vec3* const wall_v = w.velocity.data();
         const double* const wall_area = w.area.data();
@@ -549,27 +546,22 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                     wall_artificial_viscosity_terms(si.v, si.rho, rho0_i, dx, h, ti.sound_speed,
                                                     eta2, av, kk, len, wall_v, wall_area, blk,
                                                     wall_viscous);
-                    // The normal distances and the penalty's range test, lane by lane.
-#pragma omp simd
-                for (std::size_t kb = 0; kb < len; ++kb) {
-                    const Vec3& nk = w.normal[kk[kb]];
-                    const double d = blk.rx[kb] * nk.x + blk.ry[kb] * nk.y + blk.rz[kb] * nk.z;
-                    const double t2 = std::max(blk.r2[kb] - d * d, 0.0);
-                    wall_distance[kb] = d;
-                    in_range[kb] = d < range && d > -0.5 * range && t2 < tangential_reach2;
-                }
+                // Samples outside the support (listed within the skin) add zeros: F = 0, and the
+                // penalty's range lies inside the support. Testing r^2 would be a branch taken
+                // at random, dearer than the zeros.
                 for (std::size_t kb = 0; kb < len; ++kb) {
                     const std::uint32_t k = kk[kb];
                     const double r2 = blk.r2[kb];
                     if (r2 >= cutoff2) continue;
                     const Vec3 r{blk.rx[kb], blk.ry[kb], blk.rz[kb]};
-                    const double d = wall_distance[kb];
+                    const Vec3 nk = w.normal[k];
+                    const double d = dot(r, nk);
                     Vec3 a_wall{};
                     bool touches = false;  // the penalty of this sample acts
-                    // Only the first layer is in the penalty's range.
-                    if (in_range[kb]) {
-                        const Vec3 nk = w.normal[k];
-                        const double t2 = std::max(r2 - d * d, 0.0);
+                    const double t2 = std::max(r2 - d * d, 0.0);
+                    // Only the first layer is in the penalty's range: test that before any root.
+                    if (d < s.penalty.range && d > -0.5 * s.penalty.range &&
+                        t2 < tangential_reach2) {
                         const double t = std::sqrt(t2);
                         const auto [w2, w2_slope] = tangential.at(t);
                         const double weight = w.area[k] * w2;
