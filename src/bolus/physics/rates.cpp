@@ -546,9 +546,6 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                     wall_artificial_viscosity_terms(si.v, si.rho, rho0_i, dx, h, ti.sound_speed,
                                                     eta2, av, kk, len, wall_v, wall_area, blk,
                                                     wall_viscous);
-                // Samples outside the support (listed within the skin) add zeros: F = 0, and the
-                // penalty's range lies inside the support. Testing r^2 would be a branch taken
-                // at random, dearer than the zeros.
                 for (std::size_t kb = 0; kb < len; ++kb) {
                     const std::uint32_t k = kk[kb];
                     const double r2 = blk.r2[kb];
