@@ -180,23 +180,55 @@ Cloud lattice_cloud() {
 }
 constexpr std::size_t lattice_centre = 3 * 64 + 3 * 8 + 3;
 
+// The half neighbour lists of a cloud (support 2h) and empty wall lists.
+struct CloudLists {
+    NeighbourLists pairs, wall_pairs;
+};
+CloudLists lists_without_walls(const std::vector<Vec3>& x, double h) {
+    const PeriodicBox box;
+    CellGrid grid, empty_grid;
+    grid.build(x, 2 * h, box);
+    empty_grid.build({}, 1.0, box);
+    CloudLists l;
+    l.pairs.build(x, grid, 2 * h, box, true);
+    l.wall_pairs.build_cross(x, {}, {}, empty_grid, 2 * h, box);
+    return l;
+}
+
 // The rates of a cloud with no walls: {acceleration, density rate}.
 std::pair<std::vector<Vec3>, std::vector<double>> rates_without_walls(const Cloud& c,
                                                                       const RateSettings& s) {
-    const PeriodicBox box;
-    CellGrid grid, empty_grid;
-    grid.build(c.x, 2 * s.h, box);
-    empty_grid.build({}, 1.0, box);
-    NeighbourLists pairs, wall_pairs;
-    pairs.build(c.x, grid, 2 * s.h, box, true);
-    wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * s.h, box);
+    const CloudLists l = lists_without_walls(c.x, s.h);
     std::vector<Vec3> a(c.x.size()), drift(s.xsph > 0 ? c.x.size() : 0);
     std::vector<double> drho(c.x.size());
     Rates r{a, drho, drift, {}, {}, {}, {}, {}};
     RateWorkspace work;
-    evaluate_rates({c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0}, SolidView{}, pairs, WallView{},
-                   wall_pairs, s, r, work);
+    evaluate_rates({c.x, c.v, c.rho, c.p, c.m, c.mu, c.rho0}, SolidView{}, l.pairs, WallView{},
+                   l.wall_pairs, s, r, work);
     return {a, drho};
+}
+
+// The rates of a cloud of one solid body with no walls, its pressures and deviatoric stresses
+// given: the acceleration, density rate and dS / dt.
+struct SolidRates {
+    std::vector<Vec3> a;
+    std::vector<double> drho;
+    std::vector<Mat3> dS;
+};
+SolidRates solid_rates_without_walls(const Cloud& c, const std::vector<double>& pressure,
+                                     const std::vector<Mat3>& deviatoric, double shear_modulus,
+                                     const RateSettings& s) {
+    const std::size_t n = c.x.size();
+    const std::vector<std::int32_t> material(n, 0), body(n, 0);
+    const std::vector<double> damage(n, 0.0);
+    const SolidView sv{material, body, deviatoric, damage, {{50.0, shear_modulus}}};
+    const CloudLists l = lists_without_walls(c.x, s.h);
+    SolidRates out{std::vector<Vec3>(n), std::vector<double>(n), std::vector<Mat3>(n)};
+    Rates r{out.a, out.drho, {}, out.dS, {}, {}, {}, {}};
+    RateWorkspace work;
+    evaluate_rates({c.x, c.v, c.rho, pressure, c.m, c.mu, c.rho0}, sv, l.pairs, WallView{},
+                   l.wall_pairs, s, r, work);
+    return out;
 }
 }  // namespace
 
@@ -283,21 +315,12 @@ TEST(Rates, ShepardStressLetsAFreeSurfacedBlockTransmitItsStress) {
     Cloud c = lattice_cloud();
     const std::size_t n = c.x.size();
     const double s0 = 1e4, dx = 0.01;
-    std::vector<std::int32_t> material(n, 0), body(n, 0);
-    std::vector<double> damage(n, 0.0), pressure(n, s0 / 3);
+    const std::vector<double> pressure(n, s0 / 3);
     std::vector<Mat3> deviatoric(n);
     for (Mat3& S : deviatoric) {
         S(0, 0) = S(1, 1) = s0 / 3;
         S(2, 2) = -2 * s0 / 3;
     }
-    const SolidView sv{material, body, deviatoric, damage, {{50.0, 1e6}}};
-    const PeriodicBox box;
-    CellGrid grid, empty_grid;
-    grid.build(c.x, 2 * 0.013, box);
-    empty_grid.build({}, 1.0, box);
-    NeighbourLists pairs, wall_pairs;
-    pairs.build(c.x, grid, 2 * 0.013, box, true);
-    wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * 0.013, box);
     auto transmitted = [&](bool shepard) {
         RateSettings s;
         s.h = 0.013;
@@ -306,16 +329,10 @@ TEST(Rates, ShepardStressLetsAFreeSurfacedBlockTransmitItsStress) {
         s.gravity = {0, 0, 0};
         s.artificial_stress.coefficient = 0;
         s.shepard_stress = shepard;
-        std::vector<Vec3> a(n);
-        std::vector<double> drho(n);
-        std::vector<Mat3> dS(n);
-        Rates r{a, drho, {}, dS, {}, {}, {}, {}};
-        RateWorkspace work;
-        evaluate_rates({c.x, c.v, c.rho, pressure, c.m, c.mu, c.rho0}, sv, pairs, WallView{},
-                       wall_pairs, s, r, work);
+        const SolidRates r = solid_rates_without_walls(c, pressure, deviatoric, 1e6, s);
         double force = 0;
         for (std::size_t i = 0; i < n; ++i)
-            if (c.x[i].z > 3.5 * dx) force += c.m[i] * a[i].z;
+            if (c.x[i].z > 3.5 * dx) force += c.m[i] * r.a[i].z;
         return force / (s0 * 64 * dx * dx);  // pushed up by the compressed half below
     };
     const double plain = transmitted(false), shepard = transmitted(true);
@@ -336,8 +353,7 @@ TEST(Rates, PlainSolidSumsAreWorkConjugateAndTheCorrectedGradientIsNot) {
     const double G = 1e6;
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-1, 1);
-    std::vector<std::int32_t> material(n, 0), body(n, 0);
-    std::vector<double> damage(n, 0.0), pressure(n);
+    std::vector<double> pressure(n);
     std::vector<Mat3> deviatoric(n);
     for (std::size_t i = 0; i < n; ++i) {
         c.v[i] = {0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)};
@@ -349,14 +365,6 @@ TEST(Rates, PlainSolidSumsAreWorkConjugateAndTheCorrectedGradientIsNot) {
         for (int a = 0; a < 3; ++a) S(a, a) -= mean;
         deviatoric[i] = S;
     }
-    const SolidView sv{material, body, deviatoric, damage, {{50.0, G}}};
-    const PeriodicBox box;
-    CellGrid grid, empty_grid;
-    grid.build(c.x, 2 * 0.013, box);
-    empty_grid.build({}, 1.0, box);
-    NeighbourLists pairs, wall_pairs;
-    pairs.build(c.x, grid, 2 * 0.013, box, true);
-    wall_pairs.build_cross(c.x, {}, {}, empty_grid, 2 * 0.013, box);
     auto imbalance = [&](bool corrected) {
         RateSettings s;
         s.h = 0.013;
@@ -366,21 +374,16 @@ TEST(Rates, PlainSolidSumsAreWorkConjugateAndTheCorrectedGradientIsNot) {
         s.artificial_stress.coefficient = 0;
         s.artificial_viscosity = {0.0, 0.0};
         s.gradient_correction = corrected;
-        std::vector<Vec3> a(n);
-        std::vector<double> drho(n);
-        std::vector<Mat3> dS(n);
-        Rates r{a, drho, {}, dS, {}, {}, {}, {}};
-        RateWorkspace work;
-        evaluate_rates({c.x, c.v, c.rho, pressure, c.m, c.mu, c.rho0}, sv, pairs, WallView{},
-                       wall_pairs, s, r, work);
+        const SolidRates r = solid_rates_without_walls(c, pressure, deviatoric, G, s);
         double kinetic = 0, elastic = 0, scale = 0;
         for (std::size_t i = 0; i < n; ++i) {
             const double rho = c.rho[i];
-            kinetic += c.m[i] * dot(c.v[i], a[i]);
+            kinetic += c.m[i] * dot(c.v[i], r.a[i]);
             double s_ds = 0;
             for (int x = 0; x < 3; ++x)
-                for (int y = 0; y < 3; ++y) s_ds += deviatoric[i](x, y) * dS[i](x, y);
-            const double e = c.m[i] * (pressure[i] / (rho * rho) * drho[i] + s_ds / (2 * G * rho));
+                for (int y = 0; y < 3; ++y) s_ds += deviatoric[i](x, y) * r.dS[i](x, y);
+            const double e =
+                c.m[i] * (pressure[i] / (rho * rho) * r.drho[i] + s_ds / (2 * G * rho));
             elastic += e;
             scale += std::abs(e);
         }

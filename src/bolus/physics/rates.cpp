@@ -195,6 +195,13 @@ inline void kernel_terms(const K kern, const Vec3& xi, const std::uint32_t* jj, 
     }
 }
 
+// v_ik . r_ik for lane k of a block of wall samples, sample kk[k] moving at velocity[kk[k]].
+inline double wall_v_dot_r(const Vec3 v_i, const Vec3* velocity, const std::uint32_t* kk,
+                           std::size_t k, const PairBlock& b) {
+    const Vec3 vk = velocity[kk[k]];
+    return (v_i.x - vk.x) * b.rx[k] + (v_i.y - vk.y) * b.ry[k] + (v_i.z - vk.z) * b.rz[k];
+}
+
 // Eq. 2's viscous term between a fluid particle (velocity v_i, density rho_i, rest density
 // rho0_i) and a block of wall samples, each a particle of mass rho0_i A_k dx moving with the wall:
 // the factor of r_ik in the acceleration, lane by lane (vectorised).
@@ -204,10 +211,8 @@ inline void wall_viscous_terms(const Vec3 v_i, double rho_i, double rho0_i, doub
                                double* factor) {
 #pragma omp simd
     for (std::size_t k = 0; k < len; ++k) {
-        const Vec3 vk = velocity[kk[k]];
         const double m_k = rho0_i * area[kk[k]] * dx;
-        const double v_dot_r =
-            (v_i.x - vk.x) * b.rx[k] + (v_i.y - vk.y) * b.ry[k] + (v_i.z - vk.z) * b.rz[k];
+        const double v_dot_r = wall_v_dot_r(v_i, velocity, kk, k, b);
         factor[k] = m_k * xi_mu * v_dot_r * b.F[k] / (rho_i * rho0_i * (b.r2[k] + eta2));
     }
 }
@@ -225,10 +230,8 @@ inline void wall_artificial_viscosity_terms(const Vec3 v_i, double rho_i, double
     const double rho_ab = 0.5 * (rho_i + rho0_i);
 #pragma omp simd
     for (std::size_t k = 0; k < len; ++k) {
-        const Vec3 vk = velocity[kk[k]];
         const double m_k = rho0_i * area[kk[k]] * dx;
-        const double v_dot_r =
-            (v_i.x - vk.x) * b.rx[k] + (v_i.y - vk.y) * b.ry[k] + (v_i.z - vk.z) * b.rz[k];
+        const double v_dot_r = wall_v_dot_r(v_i, velocity, kk, k, b);
         const double mu = v_dot_r < 0 ? h * v_dot_r / (b.r2[k] + eta2) : 0.0;  // monaghan_viscosity
         const double pi = (-av.alpha * c * mu + av.beta * mu * mu) / rho_ab;
         factor[k] = -(m_k * pi * b.F[k]);
