@@ -220,8 +220,8 @@ inline void wall_viscous_terms(const Vec3 v_i, double rho_i, double rho0_i, doub
 // Monaghan's viscosity (eq. 6's Pi) between a solid particle and a block of wall samples, each a
 // particle of the solid's rest density rho0_i moving with the wall (mass rho0_i A_k dx): the
 // factor of r_ik in the acceleration, -m_k Pi_ik F, zero where the pair opens (v . r >= 0) and
-// outside the support (F = 0). Lane by lane, without branches, so that it vectorises: a branch per
-// sample on the sign of v . r is taken at random and cost more than the arithmetic.
+// outside the support (F = 0). Lane by lane, without branches, so that it vectorises, as
+// wall_viscous_terms does for the fluid.
 inline void wall_artificial_viscosity_terms(const Vec3 v_i, double rho_i, double rho0_i, double dx,
                                             double h, double c, double eta2, ArtificialViscosity av,
                                             const std::uint32_t* kk, std::size_t len,

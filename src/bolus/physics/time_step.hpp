@@ -14,11 +14,12 @@
 // dx; 3.02-3.21 for h / dx 1.2-1.5; the Wendland C2 3.5-3.6; lattice sums over the Brillouin
 // zone). Monaghan's predictor-corrector with extrapolated rates (integrate/
 // predictor_corrector.hpp) damps v' = -lambda v stably only for lambda dt < 2/3 (the roots
-// of its three-step recurrence), so dt must stay below 0.19-0.21 h^2 / (xi nu): eq. 5 gives
+// of its three-step recurrence), so dt must stay below 0.19-0.22 h^2 / (xi nu): eq. 5 gives
 // lambda dt = 0.80, and a Poiseuille channel at 32 layers grew a checkerboard from round-off
 // at 1.15 a step until the lattice broke up (measured: stable at lambda dt = 0.63, unstable at
 // 0.71). dt_v = h^2 / (8 xi nu) keeps lambda dt at 0.40-0.45, about 60 % of the bound. It only
-// binds for viscous flows at a fine spacing: the saliva's step is eq. 5's, 2.5 times shorter.
+// binds for viscous flows at a fine spacing: at the paper's spacing the saliva's limit is
+// 3.8e-4 s against its step of about 6e-5 s.
 #pragma once
 
 #include <algorithm>
