@@ -297,9 +297,10 @@ CaseResult validate_poiseuille(CaseSize size) {
 
 CaseResult validate_couette(CaseSize size) {
     const double L = 0.02, rho = 1000, mu = 1.0, nu = mu / rho, V = 0.01;
-    // The first layer's slip at the sliding wall shrinks with the spacing: 3.0-3.8 % of V at 16
-    // and 32 layers, 1.2 % at 64.
-    const int layers = size == CaseSize::quick ? 64 : 128;
+    // 2.17 % of V at 16 layers, 1.18 % at 32, 0.62 % at 64 (measured 2026-12-18). Before the
+    // viscous time-step limit (physics/time_step.hpp) 16 and 32 layers read 2.8-3.8 %: the
+    // lattice was breaking up, not the first layer slipping.
+    const int layers = size == CaseSize::quick ? 32 : 64;
     const double t_end = 6 * L * L / (std::numbers::pi * std::numbers::pi * nu);
     const auto r = run_channel(
         L, layers, mu, {0, 0, 0}, V, V, t_end, [&](double z) { return V * z / L; }, V);
