@@ -1,16 +1,14 @@
 // The paper's jelly-bean bite (experiment 2) at a coarse resolution (resolution factor 4,
 // about 440 particles, dx = 0.96 mm), the whole 0.8 s: the occlusal force on the lower teeth
-// rises from zero as the incisal edges close on the bean and peaks at a few tenths of a newton
-// in the second half of the bite; the work done by the teeth only grows; the von Mises stress
-// is capped at the yield stress; nothing leaves the mouth. About half a minute on two cores.
+// rises from zero as the incisal edges close on the bean, peaks at a few tenths of a newton in
+// the second half of the bite and falls towards zero as the bean is cut in two (the paper:
+// "a decline to about zero as the bean is cut into two pieces"); the work done by the teeth only
+// grows; the von Mises stress is capped at the yield stress; nothing leaves the mouth. About
+// half a minute on two cores.
 //
-// Not checked in this first test, because at these resolutions it does not happen for every
-// bean: the fall to zero as the bean is cut in two (the second test checks it for the paper's K
-// variant, where it does). The incisors pass each other 1 mm apart (incisal_clearance), less
-// than the kernel support at these spacings, so the two sides stay bonded while the bean stays
-// in the gap (the scene's bean at factors 3, 3.5 and 4); the paper's K variants at factor 3
-// instead turn between the offset edges and slip out, a small piece cut off
-// (docs/paper-reproduction.md).
+// The cut needs the scene's incisal clearance of 0.3 mm (scenes/paper/jelly-bean-bite.toml):
+// through the mouth's default 1 mm, more than the kernel support at these spacings, a strand
+// stays in the gap and keeps the two sides bonded, and the force stays at half its peak.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,7 +20,7 @@
 
 using namespace bolus;
 
-TEST(PaperBite, CoarseJellyBeanForceRisesAndPeaks) {
+TEST(PaperBite, CoarseJellyBeanForceRisesPeaksAndFallsAsTheBeanIsCut) {
     SceneConfig scene = load_scene("jelly-bean-bite", {"simulation.resolution_factor=4"});
     const double yield = scene.materials[0].yield_stress;
     Simulation sim(scene);
@@ -56,17 +54,19 @@ TEST(PaperBite, CoarseJellyBeanForceRisesAndPeaks) {
     // Perfectly plastic: the von Mises stress never exceeds the yield stress (to round-off).
     EXPECT_LE(von_mises_max, yield * (1 + 1e-9));
     EXPECT_GT(von_mises_max, 0.99 * yield);
+    // Cut: the force falls towards zero and the bean ends in two pieces (or more, with a crumb),
+    // most of it in one (the edges cut a piece off the end they close on).
+    EXPECT_LT(force.back(), 0.1 * *peak);
+    const Simulation::FragmentReport pieces = sim.update_derived_fields();
+    EXPECT_GE(pieces.count, 2u);
+    EXPECT_GT(pieces.largest_fraction, 0.5);
     EXPECT_EQ(sim.removed_particles(), 0u);
 }
 
 // The paper's K variant (K 3.15 MPa, G = 6/13 K) at resolution factor 3 (1,027 particles): the
-// force rises, peaks and falls as the bean turns between the offset incisal edges and slips out
-// behind the upper incisors (docs/paper-reproduction.md). Whether the last strand between the
-// edges is cut off at this spacing is not robust: before the velocity-gradient fix of
-// 2026-12-18 it was (two pieces, the force gone); since, a strand stays pinched and carries
-// 0.04 N of the 0.37 N peak at the end, one piece. The test holds what does not depend on
-// that. About a minute and a half on two free cores (the scene's own bean: 98 s).
-TEST(PaperBite, CoarseBeanOfThePapersKVariantSlipsOutAndTheForceFalls) {
+// force rises, peaks and falls to zero as the offset incisal edges turn the bean and cut a piece
+// off it (docs/paper-reproduction.md). About a minute and a half on two free cores.
+TEST(PaperBite, CoarseBeanOfThePapersKVariantIsCutAndTheForceFalls) {
     SceneConfig scene = load_scene(
         "jelly-bean-bite", {"simulation.resolution_factor=3", "material[0].bulk_modulus=3.15e6",
                             "material[0].shear_modulus=1.454e6"});
@@ -82,9 +82,9 @@ TEST(PaperBite, CoarseBeanOfThePapersKVariantSlipsOutAndTheForceFalls) {
         peak = std::max(peak, last);
     }
     EXPECT_GT(peak, 0.2);
-    EXPECT_LT(last, 0.2 * peak);
+    EXPECT_LT(last, 0.1 * peak);
     const Simulation::FragmentReport pieces = sim.update_derived_fields();
-    EXPECT_GE(pieces.count, 1u);
-    EXPECT_GT(pieces.largest_fraction, 0.9);  // slipped out whole or nearly: not crushed
+    EXPECT_GE(pieces.count, 2u);
+    EXPECT_GT(pieces.largest_fraction, 0.5);  // cut, not crushed
     EXPECT_EQ(sim.removed_particles(), 0u);
 }
