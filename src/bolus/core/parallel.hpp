@@ -2,6 +2,7 @@
 #pragma once
 
 #include <omp.h>
+#include <array>
 #include <cstddef>
 
 namespace bolus {
@@ -36,6 +37,24 @@ double parallel_max(std::size_t n, double init, Value&& value) {
         if (v > best) best = v;
     }
     return best;
+}
+
+// Element-wise maxima of value(i), an array of N, over i in [0, n): several reductions in one
+// pass over the particles (each element is `init`'s when n is 0).
+template <std::size_t N, class Value>
+std::array<double, N> parallel_max_each(std::size_t n, std::array<double, N> init, Value&& value) {
+    const long long count = static_cast<long long>(n);
+    double best[N];
+    for (std::size_t k = 0; k < N; ++k) best[k] = init[k];
+#pragma omp parallel for schedule(static) reduction(max : best[:N])
+    for (long long i = 0; i < count; ++i) {
+        const std::array<double, N> v = value(static_cast<std::size_t>(i));
+        for (std::size_t k = 0; k < N; ++k)
+            if (v[k] > best[k]) best[k] = v[k];
+    }
+    std::array<double, N> out;
+    for (std::size_t k = 0; k < N; ++k) out[k] = best[k];
+    return out;
 }
 
 inline int thread_count() {

@@ -76,6 +76,14 @@ class ParticleStore {
 
     std::size_t size() const { return size_; }
 
+    // Exchanges the values of two fields of one type, in O(1) (their storage changes hands):
+    // spans taken of either before the call then see the other's values.
+    template <class T>
+    void swap(FieldId<T> a, FieldId<T> b) {
+        std::get<std::vector<T>>(fields_[a.index].data)
+            .swap(std::get<std::vector<T>>(fields_[b.index].data));
+    }
+
     // Appends n particles, every field at its declared initial value; returns the first index.
     std::size_t append(std::size_t n);
 

@@ -178,7 +178,7 @@ Simulation::Simulation(SceneConfig scene) : scene_(expand_mouth(std::move(scene)
              has_solids() ? std::span<const Mat3>(store_[f_.deviatoric_stress])
                           : std::span<const Mat3>());
     remember_rates();  // no earlier evaluation: the first prediction uses these rates as they are
-    dt_ = next_time_step();
+    dt_ = next_time_step(scan_particles());
 }
 
 std::vector<Vec3> Simulation::clear_of_walls(std::vector<Vec3> points) const {
@@ -575,14 +575,17 @@ void Simulation::step() {
     half_velocity_.resize(n);
     half_density_.resize(n);
 
-    const IntegratorState state{store_[f_.position],
-                                store_[f_.velocity],
-                                store_[f_.density],
-                                store_[f_.acceleration],
-                                store_[f_.density_rate],
-                                store_[f_.previous_acceleration],
-                                store_[f_.previous_density_rate]};
-    predict_half_step(state, {half_position_, half_velocity_, half_density_}, dt);
+    // The spans of the rates change hands with retire_rates() below: taken afresh after it.
+    const auto integrator_state = [this] {
+        return IntegratorState{store_[f_.position],
+                               store_[f_.velocity],
+                               store_[f_.density],
+                               store_[f_.acceleration],
+                               store_[f_.density_rate],
+                               store_[f_.previous_acceleration],
+                               store_[f_.previous_density_rate]};
+    };
+    predict_half_step(integrator_state(), {half_position_, half_velocity_, half_density_}, dt);
     if (has_solids()) {
         half_stress_.resize(n);
         predict_half_step<Mat3>(store_[f_.deviatoric_stress], store_[f_.stress_rate],
@@ -600,13 +603,14 @@ void Simulation::step() {
         });
         hold_clamped(half_velocity_);
     }
-    remember_rates();
+    retire_rates();
     walls_.move_vertices(time_ + 0.5 * dt);
     walls_.update_samples(active_samples_);
     evaluate(half_position_, half_velocity_, half_density_, half_stress_);
     add_wall_work(time_ + 0.5 * dt, dt);
     correct_full_step(
-        state, dt, scene_.xsph > 0 ? std::span<const Vec3>(xsph_drift_) : std::span<const Vec3>());
+        integrator_state(), dt,
+        scene_.xsph > 0 ? std::span<const Vec3>(xsph_drift_) : std::span<const Vec3>());
     if (has_solids()) {
         correct_full_step<Mat3>(store_[f_.deviatoric_stress], store_[f_.stress_rate], dt);
         keep_solid_density_floor(store_[f_.density]);
@@ -624,8 +628,9 @@ void Simulation::step() {
     walls_.move_vertices(time_);
     if (has_solids() || scene_.remove_escaped_fluid) remove_escaped_particles();
     compute_pressure(store_, f_, bodies_, materials_, store_[f_.density], store_[f_.pressure]);
-    check_state();
-    dt_ = next_time_step();
+    const ParticleScan scan = scan_particles();
+    check_state(scan);
+    dt_ = next_time_step(scan);
     if (dt_ < scene_.min_time_step) {
         const auto a = store_[f_.acceleration];
         std::size_t worst = 0;
@@ -660,6 +665,14 @@ void Simulation::remember_rates() {
         const auto r = store_[f_.stress_rate];
         std::copy(r.begin(), r.end(), store_[f_.previous_stress_rate].begin());
     }
+}
+
+void Simulation::retire_rates() {
+    // The evaluation that follows writes every particle's rates, so the older ones need not be
+    // copied: the two fields trade storage.
+    store_.swap(f_.acceleration, f_.previous_acceleration);
+    store_.swap(f_.density_rate, f_.previous_density_rate);
+    if (has_solids()) store_.swap(f_.stress_rate, f_.previous_stress_rate);
 }
 
 void Simulation::hold_clamped(std::span<Vec3> velocity) {
@@ -807,20 +820,36 @@ Simulation::FragmentReport Simulation::update_derived_fields() {
     return report;
 }
 
-double Simulation::next_time_step() const {
+Simulation::ParticleScan Simulation::scan_particles() const {
+    const auto x = store_[f_.position];
+    const auto v = store_[f_.velocity];
     const auto rho = store_[f_.density];
     const auto mu = store_[f_.viscosity];
     const auto a = store_[f_.acceleration];
+    const std::size_t n = x.size();
     double xi = 0;
     visit_kernel(scene_.kernel, h_, [&](auto k) { xi = std::decay_t<decltype(k)>::cleary_xi; });
     const double c = sound_speed_, h = h_, courant = scene_.courant;
-    // min over particles as max of the inverse, which parallel_max provides.
-    const double inverse = parallel_max(rho.size(), 0.0, [&](std::size_t i) {
-        const double viscous = std::min(viscous_courant_step(h, c, xi, mu[i], rho[i], courant),
-                                        viscous_diffusion_step(h, xi, mu[i], rho[i]));
-        const double force = force_step(h, norm(a[i]));
-        return 1.0 / std::min(viscous, force);
-    });
+    // One pass for both: the lowest index of a bad particle (as the largest -i, so the report
+    // does not depend on the threads) and eq. 5's step (its min as the max of the inverse).
+    const auto [worst, inverse] = parallel_max_each<2>(
+        n, {-static_cast<double>(n), 0.0}, [&](std::size_t i) -> std::array<double, 2> {
+            bool ok = is_finite(x[i]) && is_finite(v[i]) && std::isfinite(rho[i]) && rho[i] > 0;
+            for (int k = 0; k < 3 && ok; ++k)
+                ok = box_.periodic[k] ||
+                     (x[i][k] >= scene_.domain_min[k] && x[i][k] <= scene_.domain_max[k]);
+            const double viscous = std::min(viscous_courant_step(h, c, xi, mu[i], rho[i], courant),
+                                            viscous_diffusion_step(h, xi, mu[i], rho[i]));
+            const double force = force_step(h, norm(a[i]));
+            return {ok ? -static_cast<double>(n) : -static_cast<double>(i),
+                    1.0 / std::min(viscous, force)};
+        });
+    return {static_cast<std::size_t>(-worst), inverse};
+}
+
+double Simulation::next_time_step(const ParticleScan& scan) const {
+    const double c = sound_speed_, h = h_, courant = scene_.courant;
+    const double inverse = scan.inverse_step;
     double dt = inverse > 0 && !scene_.fluids.empty() ? 1.0 / inverse : 1e300;
     if (scene_.fluids.empty() && !has_solids()) dt = courant * h / c;
     if (has_solids()) {
@@ -846,21 +875,12 @@ double Simulation::penalty_time_step() const {
     return bolus::penalty_time_step(p);
 }
 
-void Simulation::check_state() const {
+void Simulation::check_state(const ParticleScan& scan) const {
     const auto x = store_[f_.position];
     const auto v = store_[f_.velocity];
     const auto rho = store_[f_.density];
-    const std::size_t n = x.size();
-    // The lowest index of a bad particle, so the report does not depend on the threads.
-    const double bad = -parallel_max(n, -static_cast<double>(n), [&](std::size_t i) {
-        bool ok = is_finite(x[i]) && is_finite(v[i]) && std::isfinite(rho[i]) && rho[i] > 0;
-        for (int a = 0; a < 3 && ok; ++a)
-            ok = box_.periodic[a] ||
-                 (x[i][a] >= scene_.domain_min[a] && x[i][a] <= scene_.domain_max[a]);
-        return ok ? -static_cast<double>(n) : -static_cast<double>(i);
-    });
-    if (bad >= static_cast<double>(n)) return;
-    const std::size_t i = static_cast<std::size_t>(bad);
+    if (scan.first_bad >= x.size()) return;
+    const std::size_t i = scan.first_bad;
     if (!is_finite(x[i]) || !is_finite(v[i]) || !std::isfinite(rho[i]))
         fail(i, "its position, velocity or density is not finite (NaN or inf)",
              "an unstable time step or material parameters (check courant, sound_speed, "

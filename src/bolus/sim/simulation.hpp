@@ -151,9 +151,17 @@ class Simulation {
     // Rates at the given state (the walls must already be where that state's time puts them).
     void evaluate(std::span<const Vec3> x, std::span<const Vec3> v, std::span<const double> rho,
                   std::span<const Mat3> stress);
-    void remember_rates();
-    double next_time_step() const;
-    void check_state() const;
+    void remember_rates();  // the last rates become the previous ones, copied
+    void retire_rates();    // the same by exchanging the fields, before an evaluation
+    // What the end of a step needs from every particle, in one pass.
+    struct ParticleScan {
+        std::size_t first_bad;  // the lowest index of a particle that is not finite, has a
+                                // density <= 0 or left the domain; the particle count if none
+        double inverse_step;    // 1 / eq. 5's step, its smallest over the particles
+    };
+    ParticleScan scan_particles() const;
+    double next_time_step(const ParticleScan& scan) const;
+    void check_state(const ParticleScan& scan) const;
     [[noreturn]] void fail(std::size_t i, const std::string& what, const std::string& cause) const;
 
     SceneConfig scene_;
