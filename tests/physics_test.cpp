@@ -214,6 +214,7 @@ struct SolidRates {
     std::vector<Vec3> a;
     std::vector<double> drho;
     std::vector<Mat3> dS;
+    double heating = 0;  // Rates::artificial_viscosity_heating
 };
 SolidRates solid_rates_without_walls(const Cloud& c, const std::vector<double>& pressure,
                                      const std::vector<Mat3>& deviatoric, double shear_modulus,
@@ -228,6 +229,7 @@ SolidRates solid_rates_without_walls(const Cloud& c, const std::vector<double>& 
     RateWorkspace work;
     evaluate_rates({c.x, c.v, c.rho, pressure, c.m, c.mu, c.rho0}, sv, l.pairs, WallView{},
                    l.wall_pairs, s, r, work);
+    out.heating = r.artificial_viscosity_heating;
     return out;
 }
 }  // namespace
@@ -391,6 +393,34 @@ TEST(Rates, PlainSolidSumsAreWorkConjugateAndTheCorrectedGradientIsNot) {
     };
     EXPECT_LT(imbalance(false), 1e-12);
     EXPECT_GT(imbalance(true), 1e-3);
+}
+
+// With no stress and no pressure, Monaghan's artificial viscosity is the only force on a solid,
+// and the heat it reports must be exactly what it takes out of the motion: the artificial
+// viscosity heating equals minus the power sum_a m_a v_a . a_a, and is positive. A lattice block
+// with random velocities (some pairs closing, some opening).
+TEST(Rates, ArtificialViscosityHeatingIsThePowerItTakesFromTheMotion) {
+    Cloud c = lattice_cloud();
+    const std::size_t n = c.x.size();
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (std::size_t i = 0; i < n; ++i) c.v[i] = {0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)};
+    const std::vector<double> pressure(n, 0.0);
+    const std::vector<Mat3> deviatoric(n);
+    RateSettings s;
+    s.h = 0.013;
+    s.spacing = 0.01;
+    s.sound_speed = 10;
+    s.gravity = {0, 0, 0};
+    s.artificial_stress.coefficient = 0;
+    s.artificial_viscosity = {1.0, 2.0};
+    const SolidRates r = solid_rates_without_walls(c, pressure, deviatoric, 1e6, s);
+    double power = 0;
+    for (std::size_t i = 0; i < n; ++i) power += c.m[i] * dot(c.v[i], r.a[i]);
+    EXPECT_GT(r.heating, 0);
+    EXPECT_NEAR(r.heating, -power, 1e-12 * r.heating);
+    s.artificial_viscosity = {0.0, 0.0};
+    EXPECT_EQ(solid_rates_without_walls(c, pressure, deviatoric, 1e6, s).heating, 0.0);
 }
 
 TEST(Rates, UniformMotionHasNoViscousForceOrCompression) {

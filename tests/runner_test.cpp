@@ -169,9 +169,9 @@ TEST(Runner, SolidSceneResumesBitwiseAndReportsSolidProbes) {
     EXPECT_EQ(read(last(whole.out_dir)), read(last(part.out_dir)));
     const std::string probes = read(whole.out_dir / "probes.csv");
     EXPECT_EQ(probes, read(part.out_dir / "probes.csv"));
-    for (const char* column :
-         {"platen_Fz", "elastic_energy", "fragments", "largest_fragment_fraction",
-          "gummy_von_mises_max", "gummy_plastic_strain_mean", "mid_slab_damage_max"})
+    for (const char* column : {"platen_Fz", "elastic_energy", "artificial_viscosity_heat",
+                               "fragments", "largest_fragment_fraction", "gummy_von_mises_max",
+                               "gummy_plastic_strain_mean", "mid_slab_damage_max"})
         EXPECT_NE(probes.find(column), std::string::npos) << column;
     const std::string frame = read(whole.out_dir / "frames" / "particles_000001.vtu");
     for (const char* field : {"deviatoric_stress", "von_mises", "principal_stress",

@@ -364,7 +364,8 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                           const RateWorkspace::PairState& si, const RateWorkspace::PairState& sj,
                           std::uint32_t i, std::uint32_t j, const Vec3& r, double r2, double F,
                           double W, const Vec3& vij, double v_dot_r, Vec3& a_i, Vec3& a_j,
-                          Mat3& grad_i, Mat3& grad_j, SymTensor3& moment_i, SymTensor3& moment_j) {
+                          Mat3& grad_i, Mat3& grad_j, SymTensor3& moment_i, SymTensor3& moment_j,
+                          double& heating) {
         if (bonded(ti, tj)) {
             // Bonded: eq. 6 with Gray's artificial stress and Monaghan's viscosity.
             SymTensor3 T = ti.stress + tj.stress;
@@ -376,7 +377,8 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 monaghan_viscosity(v_dot_r, r2, eta2, h, 0.5 * (ti.sound_speed + tj.sound_speed),
                                    0.5 * (si.rho + sj.rho), av);
             if (shepard_stress) T *= 0.5 * (ti.shepard_scale + tj.shepard_scale);
-            const Vec3 push = F * (T * r - pi * r);  // (T - Pi I) . grad_a W
+            const Vec3 push = F * (T * r - pi * r);     // (T - Pi I) . grad_a W
+            heating += si.m * sj.m * pi * F * v_dot_r;  // minus the power of the Pi forces
             a_i += sj.m * push;
             a_j -= si.m * push;
             // eqs. 11-12: grad v_a = -sum_b V_b v_ab (x) grad_a W_ab, the same outer product
@@ -400,9 +402,11 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         // Unbonded: each side pushes with its pressure (tension dropped for solids).
         double bracket = ti.contact + tj.contact;
         if (!ti.fluid && !tj.fluid) {
-            bracket +=
+            const double pi =
                 monaghan_viscosity(v_dot_r, r2, eta2, h, 0.5 * (ti.sound_speed + tj.sound_speed),
                                    0.5 * (si.rho + sj.rho), av);
+            bracket += pi;
+            heating += si.m * sj.m * pi * F * v_dot_r;
         } else {
             const double mu_fluid = ti.fluid ? si.mu : sj.mu;  // eq. 2 with the fluid's mu
             bracket -= xi * 2 * mu_fluid * v_dot_r / (si.rho * sj.rho * (r2 + eta2));
@@ -438,6 +442,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         acc.contacts.assign(w.body_count, 0.0);
         acc.contact_force.assign(w.body_count, 0.0);
         acc.penalty_stiffness = 0;
+        acc.heating = 0;
         RateWorkspace::Accumulator::Sum* const sum = acc.sum.data();
 
 #pragma omp for schedule(static) nowait
@@ -517,7 +522,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                                 solid_pair(ti, tj, si, sj, static_cast<std::uint32_t>(i), j, r, r2,
                                            F, W, vij, v_dot_r, a_i, sum[j].acceleration, grad_i,
                                            grad[j], moment_i,
-                                           correct_gradient ? moment[j] : no_moment);
+                                           correct_gradient ? moment[j] : no_moment, acc.heating);
                                 continue;
                             }
                         }
@@ -646,6 +651,9 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                     // damps the approach (a food does not bounce off a tooth) and leaves sliding
                     // free (Pi is zero for v . r >= 0).
                     if (wall_viscosity > 0 || solid_wall_av) a_wall += wall_viscous[kb] * r;
+                    // The heat of Pi against the wall: minus its power in the relative motion.
+                    if (solid_wall_av)
+                        acc.heating -= si.m * wall_viscous[kb] * dot(si.v - wall_v[k], r);
                     body_acceleration += a_wall;
                 }
             }
@@ -698,6 +706,8 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     out.penalty_stiffness = 0;
     for (int t = 0; t < threads; ++t)
         out.penalty_stiffness = std::max(out.penalty_stiffness, sums[t].penalty_stiffness);
+    out.artificial_viscosity_heating = 0;
+    for (int t = 0; t < threads; ++t) out.artificial_viscosity_heating += sums[t].heating;
     for (int t = 0; t < threads; ++t)
         for (std::size_t b = 0; b < w.body_count; ++b) {
             out.wall_force[b] += sums[t].force[b];

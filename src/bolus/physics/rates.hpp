@@ -101,6 +101,10 @@ struct Rates {
     // The largest over particles of sum_k w_k (-dR/dd)(d_k), the particle's wall-penalty spring
     // constant per unit mass (1/s^2): the time step must resolve it (physics/wall_penalty.hpp).
     double penalty_stiffness = 0;
+    // The power (W) that Monaghan's artificial viscosity takes out of the solids' motion, in their
+    // pairs with each other and with walls: sum over pairs of m_a m_b Pi_ab v_ab . grad_a W_ab,
+    // >= 0 (Monaghan 1992 eq. 4.5's heating; Gray et al. 2001 keep it as thermal energy).
+    double artificial_viscosity_heating = 0;
 };
 
 // Buffers evaluate_rates reuses from step to step.
@@ -136,6 +140,7 @@ struct RateWorkspace {
         std::vector<Vec3> force, torque;              // per wall body
         std::vector<double> contacts, contact_force;  // per wall body
         double penalty_stiffness = 0;                 // the largest over its particles
+        double heating = 0;                           // artificial_viscosity_heating's share
     };
     std::vector<PairState> state;
     std::vector<SolidState> solid;

@@ -92,9 +92,9 @@ std::vector<std::string> probe_columns(const Simulation& sim) {
             for (const char* q : {"speed_mean", "speed_max"}) c.push_back(body.name + "_" + q);
     if (!sim.has_solids() && sim.scene().remove_escaped_fluid) c.push_back("removed_particles");
     if (sim.has_solids()) {
-        for (const char* q :
-             {"elastic_energy", "momentum_x", "momentum_y", "momentum_z", "fragments",
-              "largest_fragment_fraction", "dust_volume", "removed_particles"})
+        for (const char* q : {"elastic_energy", "artificial_viscosity_heat", "momentum_x",
+                              "momentum_y", "momentum_z", "fragments", "largest_fragment_fraction",
+                              "dust_volume", "removed_particles"})
             c.push_back(q);
         for (const auto& clamp : sim.clamps())
             for (const char* q : {"Fx", "Fy", "Fz"}) c.push_back(clamp.name + "_" + q);
@@ -141,8 +141,8 @@ std::vector<double> probe_row(Simulation& sim) {
     if (sim.has_solids()) {
         const Simulation::FragmentReport fr = sim.update_derived_fields();
         const Vec3 p = sim.momentum();
-        row.insert(row.end(), {sim.elastic_energy(), p.x, p.y, p.z, static_cast<double>(fr.count),
-                               fr.largest_fraction, fr.dust_volume,
+        row.insert(row.end(), {sim.elastic_energy(), sim.artificial_viscosity_heat(), p.x, p.y, p.z,
+                               static_cast<double>(fr.count), fr.largest_fraction, fr.dust_volume,
                                static_cast<double>(sim.removed_particles())});
         for (const auto& c : sim.clamps()) row.insert(row.end(), {c.force.x, c.force.y, c.force.z});
         const ParticleStore& st = sim.particles();

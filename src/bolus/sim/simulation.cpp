@@ -608,6 +608,7 @@ void Simulation::step() {
     walls_.update_samples(active_samples_);
     evaluate(half_position_, half_velocity_, half_density_, half_stress_);
     add_wall_work(time_ + 0.5 * dt, dt);
+    artificial_viscosity_heat_ += rates_.artificial_viscosity_heating * dt;  // at the half step
     correct_full_step(
         integrator_state(), dt,
         scene_.xsph > 0 ? std::span<const Vec3>(xsph_drift_) : std::span<const Vec3>());
@@ -957,9 +958,13 @@ std::size_t Simulation::bytes_per_particle() const {
 }
 
 nlohmann::json Simulation::checkpoint_state() const {
-    return {{"time", time_},           {"dt", dt_},
-            {"step", step_},           {"rebuilds", rebuilds_},
-            {"wall_work", wall_work_}, {"removed_particles", removed_particles_}};
+    return {{"time", time_},
+            {"dt", dt_},
+            {"step", step_},
+            {"rebuilds", rebuilds_},
+            {"wall_work", wall_work_},
+            {"removed_particles", removed_particles_},
+            {"artificial_viscosity_heat", artificial_viscosity_heat_}};
 }
 
 void Simulation::restore(const nlohmann::json& state) {
@@ -970,6 +975,8 @@ void Simulation::restore(const nlohmann::json& state) {
     if (state.contains("wall_work")) wall_work_ = state.at("wall_work").get<std::vector<double>>();
     if (state.contains("removed_particles"))
         removed_particles_ = state.at("removed_particles").get<std::size_t>();
+    if (state.contains("artificial_viscosity_heat"))
+        artificial_viscosity_heat_ = state.at("artificial_viscosity_heat").get<double>();
     walls_.move_all_vertices(time_);
     rebuild_requested_ = true;
 }

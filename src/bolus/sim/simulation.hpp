@@ -100,6 +100,9 @@ class Simulation {
     // -F_reaction . v(work point) dt (midpoint rule, at the evaluation of each step), for rigidly
     // moving bodies with a work point (WallConfig::work_point); 0 for the others.
     const std::vector<double>& wall_work() const { return wall_work_; }
+    // The energy (J) Monaghan's artificial viscosity has turned into heat in the solids since
+    // t = 0 (rates.hpp): with the kinetic and elastic energies, the budget of a solid collision.
+    double artificial_viscosity_heat() const { return artificial_viscosity_heat_; }
     // Solid particles that left the domain (chips a fracture threw off, particles squeezed out
     // of a closing gap at high speed), and fluid ones with remove_escaped_fluid, are removed from
     // the run, not a failure: how many so far.
@@ -172,6 +175,7 @@ class Simulation {
     FlawTable flaws_;
     std::vector<Clamp> clamps_;
     std::vector<double> wall_work_;
+    double artificial_viscosity_heat_ = 0;
     std::size_t removed_particles_ = 0;
     Walls walls_;
 

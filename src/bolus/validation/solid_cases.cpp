@@ -192,7 +192,12 @@ RingsResult validate_rubber_rings(CaseSize size, double artificial_stress) {
     }
     Simulation sim(s);
     RingsResult r;
-    const double e0 = sim.kinetic_energy() + sim.elastic_energy();
+    // Gray et al. (2001) keep the artificial viscosity's heat as thermal energy: the energy that
+    // must be conserved is the kinetic, the elastic and that heat.
+    auto energy = [&] {
+        return sim.kinetic_energy() + sim.elastic_energy() + sim.artificial_viscosity_heat();
+    };
+    const double e0 = energy();
     double p_scale = 0;
     {
         const auto v = sim.particles()[sim.fields().velocity];
@@ -212,14 +217,14 @@ RingsResult validate_rubber_rings(CaseSize size, double artificial_stress) {
             break;
         }
         worst_momentum = std::max(worst_momentum, norm(sim.momentum()) / p_scale);
-        if (sim.step_count() % 200 == 0) {
-            const double e = sim.kinetic_energy() + sim.elastic_energy();
-            r.worst_energy_error = std::max(r.worst_energy_error, std::abs(e - e0) / e0);
-        }
+        if (sim.step_count() % 200 == 0)
+            r.worst_energy_error = std::max(r.worst_energy_error, std::abs(energy() - e0) / e0);
     }
-    const double e1 = sim.kinetic_energy() + sim.elastic_energy();
+    const double e1 = energy();
     r.worst_energy_error = std::max(r.worst_energy_error, std::abs(e1 - e0) / e0);
     r.final_energy_error = (e1 - e0) / e0;
+    r.heat_fraction = sim.artificial_viscosity_heat() / e0;
+    r.final_mechanical_error = r.final_energy_error - r.heat_fraction;
     r.momentum_error = worst_momentum;
     const auto fragments = sim.update_derived_fields();
     r.fragments = fragments.count;
@@ -470,10 +475,13 @@ std::vector<CaseResult> rings_cases(CaseSize size) {
                                    with.right_velocity, with.particles, with.steps)});
         out.push_back({"rings", "momentum drift |sum m v| / sum m|v0|", with.momentum_error, 1e-12,
                        "", "the pair forces are antisymmetric: round-off only"});
-        out.push_back({"rings", "energy change (kinetic + elastic)", 100 * with.worst_energy_error,
-                       2, "%",
-                       fmt::format("final {:+.2f} %, worst {:.2f} %", 100 * with.final_energy_error,
-                                   100 * with.worst_energy_error)});
+        out.push_back(
+            {"rings", "energy change (kinetic + elastic + artificial-viscosity heat)",
+             100 * with.worst_energy_error, 2, "%",
+             fmt::format("final {:+.2f} %, worst {:.2f} %; the heat is {:.1f} % of the energy at "
+                         "t = 0 (kinetic + elastic alone: {:+.1f} %)",
+                         100 * with.final_energy_error, 100 * with.worst_energy_error,
+                         100 * with.heat_fraction, 100 * with.final_mechanical_error)});
         // Gray's 0.3 does not hold off the tensile instability here (docs/validation.md, "Bars
         // pulled in tension"). At 0.6 the rings rebound whole, but whether one then parts in two
         // turns on round-off (docs/validation.md). Reported beside, not instead.
@@ -482,10 +490,12 @@ std::vector<CaseResult> rings_cases(CaseSize size) {
             {"rings", "pieces after rebound, artificial stress 0.6 (2 wanted)",
              std::abs(static_cast<double>(stronger.fragments) - 2), 0, "pieces",
              fmt::format("{} fragments, largest {:.2f}; mean x velocity {:.1f} / {:.1f} "
-                         "m/s; energy change {:+.1f} % (worst {:.1f} %)",
+                         "m/s; energy change with the heat {:+.1f} % (worst {:.1f} %), without "
+                         "{:+.1f} %",
                          stronger.fragments, stronger.largest_fraction, stronger.left_velocity,
                          stronger.right_velocity, 100 * stronger.final_energy_error,
-                         100 * stronger.worst_energy_error)});
+                         100 * stronger.worst_energy_error,
+                         100 * stronger.final_mechanical_error)});
         const bool differs = !without.failure.empty() || without.fragments != with.fragments;
         out.push_back({"rings", "artificial stress matters: pieces without it differ",
                        differs ? 0.0 : 1.0, 0, "",

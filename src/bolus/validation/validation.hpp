@@ -47,8 +47,11 @@ struct RingsResult {
     long long steps = 0;
     double largest_fraction = 0;
     double momentum_error = 0;  // max over steps of |sum m v| / sum m |v|(0)
-    double worst_energy_error = 0, final_energy_error = 0;  // (KE + elastic) vs t = 0
-    double left_velocity = 0, right_velocity = 0;           // mean x velocity at the end
+    // (KE + elastic + the artificial viscosity's heat) against t = 0, its worst and final
+    double worst_energy_error = 0, final_energy_error = 0;
+    double final_mechanical_error = 0;  // KE + elastic alone, at the end (the heat not counted)
+    double heat_fraction = 0;           // the heat at the end over the energy at t = 0
+    double left_velocity = 0, right_velocity = 0;  // mean x velocity at the end
     std::string failure;  // the numerical failure that stopped the run, if any
 };
 RingsResult validate_rubber_rings(CaseSize size, double artificial_stress);
