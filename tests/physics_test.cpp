@@ -214,18 +214,23 @@ struct SolidRates {
     std::vector<Vec3> a;
     std::vector<double> drho;
     std::vector<Mat3> dS;
-    double heating = 0;  // Rates::artificial_viscosity_heating
+    std::vector<Vec3> drift;  // the XSPH drift
+    double heating = 0;       // Rates::artificial_viscosity_heating
 };
 SolidRates solid_rates_without_walls(const Cloud& c, const std::vector<double>& pressure,
                                      const std::vector<Mat3>& deviatoric, double shear_modulus,
-                                     const RateSettings& s) {
+                                     const RateSettings& s,
+                                     const std::vector<std::int32_t>& bodies = {}) {
     const std::size_t n = c.x.size();
-    const std::vector<std::int32_t> material(n, 0), body(n, 0);
+    const std::vector<std::int32_t> material(n, 0);
+    const std::vector<std::int32_t> body =
+        bodies.empty() ? std::vector<std::int32_t>(n, 0) : bodies;
     const std::vector<double> damage(n, 0.0);
     const SolidView sv{material, body, deviatoric, damage, {{50.0, shear_modulus}}};
     const CloudLists l = lists_without_walls(c.x, s.h);
-    SolidRates out{std::vector<Vec3>(n), std::vector<double>(n), std::vector<Mat3>(n)};
-    Rates r{out.a, out.drho, {}, out.dS, {}, {}, {}, {}};
+    SolidRates out{std::vector<Vec3>(n), std::vector<double>(n), std::vector<Mat3>(n),
+                   std::vector<Vec3>(n)};
+    Rates r{out.a, out.drho, out.drift, out.dS, {}, {}, {}, {}};
     RateWorkspace work;
     evaluate_rates({c.x, c.v, c.rho, pressure, c.m, c.mu, c.rho0}, sv, l.pairs, WallView{},
                    l.wall_pairs, s, r, work);
@@ -421,6 +426,55 @@ TEST(Rates, ArtificialViscosityHeatingIsThePowerItTakesFromTheMotion) {
     EXPECT_NEAR(r.heating, -power, 1e-12 * r.heating);
     s.artificial_viscosity = {0.0, 0.0};
     EXPECT_EQ(solid_rates_without_walls(c, pressure, deviatoric, 1e6, s).heating, 0.0);
+}
+
+// The solids' XSPH (solid_numerics.xsph) moves a particle towards its body's local mean velocity:
+// no drift in a uniform motion; with random velocities a drift whose mass-weighted sum is zero
+// (antisymmetric pairs), each particle's pointing with its neighbourhood's mean relative velocity;
+// none between two bodies (a lattice split in two bodies at its middle plane, moving apart).
+TEST(Rates, SolidXsphSmoothsWithinABodyOnly) {
+    Cloud c = lattice_cloud();
+    const std::size_t n = c.x.size();
+    RateSettings s;
+    s.h = 0.013;
+    s.spacing = 0.01;
+    s.sound_speed = 10;
+    s.gravity = {0, 0, 0};
+    s.solid_xsph = 0.5;
+    const std::vector<double> pressure(n, 0.0);
+    const std::vector<Mat3> deviatoric(n);
+    for (Vec3& v : c.v) v = {0.3, -0.2, 0.1};
+    double worst = 0;
+    for (const Vec3& d : solid_rates_without_walls(c, pressure, deviatoric, 1e6, s).drift)
+        worst = std::max(worst, norm(d));
+    EXPECT_LT(worst, 1e-15);
+
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (Vec3& v : c.v) v = {u(rng), u(rng), u(rng)};
+    const SolidRates r = solid_rates_without_walls(c, pressure, deviatoric, 1e6, s);
+    Vec3 total{};
+    double scale = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        total += c.m[i] * r.drift[i];
+        scale += c.m[i] * norm(r.drift[i]);
+    }
+    EXPECT_GT(scale, 0);
+    EXPECT_LT(norm(total), 1e-12 * scale);
+
+    // Two bodies, the halves z < 3.5 dx and above, moving apart along z: no drift across.
+    std::vector<std::int32_t> body(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        body[i] = c.x[i].z > 0.035 ? 1 : 0;
+        c.v[i] = {0, 0, body[i] ? 0.1 : -0.1};
+    }
+    worst = 0;
+    for (const Vec3& d : solid_rates_without_walls(c, pressure, deviatoric, 1e6, s, body).drift)
+        worst = std::max(worst, norm(d));
+    EXPECT_LT(worst, 1e-15);
+    body.assign(n, 0);  // one body: the plane's neighbours drift towards each other
+    const SolidRates one = solid_rates_without_walls(c, pressure, deviatoric, 1e6, s, body);
+    EXPECT_GT(one.drift[lattice_centre].z, 0);
 }
 
 TEST(Rates, UniformMotionHasNoViscousForceOrCompression) {

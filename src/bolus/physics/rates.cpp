@@ -353,6 +353,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     const bool correct_gradient = s.gradient_correction;
     const bool tension_free_separation = s.tension_free_separation;
     const bool shepard_stress = s.shepard_stress;
+    const double solid_xsph = s.solid_xsph;
     const double h = s.h;
     // One viscosity for every particle and no fluid artificial viscosity: the fluid pairs then
     // skip the harmonic mean's and Monaghan's divisions.
@@ -523,6 +524,14 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                                            F, W, vij, v_dot_r, a_i, sum[j].acceleration, grad_i,
                                            grad[j], moment_i,
                                            correct_gradient ? moment[j] : no_moment, acc.heating);
+                                if constexpr (Xsph) {
+                                    // XSPH within a body (Monaghan 1989; Gray et al. 2001).
+                                    if (solid_xsph > 0 && bonded(ti, tj)) {
+                                        const double wgt = solid_xsph * 2 * W / (si.rho + sj.rho);
+                                        drift_i -= (sj.m * wgt) * vij;
+                                        acc.drift[j] += (si.m * wgt) * vij;
+                                    }
+                                }
                                 continue;
                             }
                         }
@@ -538,7 +547,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                         a_i -= sj.m * push;
                         sum[j].acceleration += si.m * push;
                         if constexpr (Xsph) {
-                            const double wgt = 2 * W / (si.rho + sj.rho);
+                            const double wgt = s.xsph * 2 * W / (si.rho + sj.rho);
                             drift_i -= (sj.m * wgt) * vij;
                             acc.drift[j] += (si.m * wgt) * vij;
                         }
@@ -697,7 +706,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 out.stress_rate[i] = Mat3{};
             }
         }
-        if constexpr (Xsph) out.xsph_drift[i] = s.xsph * drift;
+        if constexpr (Xsph) out.xsph_drift[i] = drift;
     });
     out.wall_force.assign(w.body_count, Vec3{});
     out.wall_torque.assign(w.body_count, Vec3{});
@@ -737,8 +746,8 @@ void evaluate_rates(const ParticleView& particles, const SolidView& solids,
                     const NeighbourLists& pairs, const WallView& walls,
                     const NeighbourLists& wall_pairs, const RateSettings& settings, Rates& rates,
                     RateWorkspace& work) {
-    const Flags flags{settings.box.any(), settings.density_diffusion > 0, settings.xsph > 0,
-                      solids.any()};
+    const Flags flags{settings.box.any(), settings.density_diffusion > 0,
+                      settings.xsph > 0 || (settings.solid_xsph > 0 && solids.any()), solids.any()};
     visit_kernel(settings.kernel, settings.h, [&](const auto kernel) {
         dispatch(kernel, flags, particles, solids, pairs, walls, wall_pairs, settings, rates, work);
     });

@@ -85,13 +85,14 @@ struct RateSettings {
     bool tension_free_separation = false;
     // Bonded pairs' stress times (1/S_a + 1/S_b) / 2, S_a = sum_b V_b W_ab (rates.cpp).
     bool shepard_stress = false;
+    double solid_xsph = 0;             // XSPH epsilon over bonded solid pairs; 0 off
     bool solid_wall_viscosity = true;  // solid-wall pairs in the artificial viscosity sum
 };
 
 struct Rates {
     std::span<Vec3> acceleration;
     std::span<double> density_rate;
-    std::span<Vec3> xsph_drift;   // filled only when settings.xsph > 0
+    std::span<Vec3> xsph_drift;   // filled only when settings.xsph or solid_xsph > 0
     std::span<Mat3> stress_rate;  // dS/dt (eq. 10) of solid particles; filled when there are solids
     // Reaction on each wall body (the negative of what its samples did to the particles).
     std::vector<Vec3> wall_force, wall_torque;

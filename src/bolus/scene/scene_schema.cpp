@@ -869,6 +869,17 @@ Table build_scene_schema() {
                              "force than its stress: a plate bends too easily, a squeezed "
                              "cylinder pushes back too weakly. false: eq. 6 as the paper prints "
                              "it."));
+    add(solid, s::number("xsph")
+                   .with_default(d.solid_xsph)
+                   .with_unit("1")
+                   .at_least(0)
+                   .at_most(1)
+                   .describe("The XSPH epsilon of the solids (Monaghan 1989), over bonded pairs "
+                             "(one body, intact) only: a particle moves with its velocity plus "
+                             "epsilon times its neighbourhood's mean relative velocity, which "
+                             "keeps particle-scale disorder from growing; Gray et al. (2001) ran "
+                             "their solids with 0.5. Momentum is untouched (only positions "
+                             "move). Beyond the paper; 0 is off."));
     add(solid, s::boolean("tension_free_separation")
                    .with_default(d.tension_free_separation)
                    .describe("Two solid particles that are not bonded (two bodies, or the two "
@@ -1025,6 +1036,7 @@ class Converter {
         c.gradient_correction = sn.boolean("gradient_correction");
         c.tension_free_separation = sn.boolean("tension_free_separation");
         c.shepard_stress = sn.boolean("shepard_stress");
+        c.solid_xsph = sn.number("xsph");
         c.wall_viscosity = sn.boolean("wall_viscosity");
         c.solid_min_density_ratio = sn.number("min_density_ratio");
         c.fragment_min_particles = static_cast<int>(sn.integer("fragment_min_particles"));

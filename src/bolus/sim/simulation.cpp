@@ -164,6 +164,7 @@ Simulation::Simulation(SceneConfig scene) : scene_(expand_mouth(std::move(scene)
     settings_.gradient_correction = s.gradient_correction;
     settings_.tension_free_separation = s.tension_free_separation;
     settings_.shepard_stress = s.shepard_stress;
+    settings_.solid_xsph = s.solid_xsph;
     settings_.solid_wall_viscosity = s.wall_viscosity;
     if (has_solids()) {
         for (const SolidMaterial& m : materials_)
@@ -549,7 +550,7 @@ void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
         x, v, rho, pressure, store_[f_.mass], store_[f_.viscosity], store_[f_.rest_density]};
     rates_.acceleration = store_[f_.acceleration];
     rates_.density_rate = store_[f_.density_rate];
-    if (scene_.xsph > 0) xsph_drift_.assign(n, Vec3{});
+    if (uses_xsph()) xsph_drift_.assign(n, Vec3{});
     rates_.xsph_drift = xsph_drift_;
     evaluate_rates(view, solid_view_, pairs_, wall_view_, wall_pairs_, settings_, rates_,
                    workspace_);
@@ -609,9 +610,8 @@ void Simulation::step() {
     evaluate(half_position_, half_velocity_, half_density_, half_stress_);
     add_wall_work(time_ + 0.5 * dt, dt);
     artificial_viscosity_heat_ += rates_.artificial_viscosity_heating * dt;  // at the half step
-    correct_full_step(
-        integrator_state(), dt,
-        scene_.xsph > 0 ? std::span<const Vec3>(xsph_drift_) : std::span<const Vec3>());
+    correct_full_step(integrator_state(), dt,
+                      uses_xsph() ? std::span<const Vec3>(xsph_drift_) : std::span<const Vec3>());
     if (has_solids()) {
         correct_full_step<Mat3>(store_[f_.deviatoric_stress], store_[f_.stress_rate], dt);
         keep_solid_density_floor(store_[f_.density]);

@@ -154,6 +154,7 @@ class Simulation {
     // Rates at the given state (the walls must already be where that state's time puts them).
     void evaluate(std::span<const Vec3> x, std::span<const Vec3> v, std::span<const double> rho,
                   std::span<const Mat3> stress);
+    bool uses_xsph() const { return scene_.xsph > 0 || scene_.solid_xsph > 0; }
     void remember_rates();  // the last rates become the previous ones, copied
     void retire_rates();    // the same by exchanging the fields, before an evaluation
     // What the end of a step needs from every particle, in one pass.
