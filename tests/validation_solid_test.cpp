@@ -3,6 +3,9 @@
 // `bolus validate solid`); docs/validation.md gives the measured values.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "bolus/validation/validation.hpp"
 #include "validation_expect.hpp"
 
@@ -50,4 +53,37 @@ TEST(ValidationSolid, DISABLED_RubberRingsReboundWholeAtArtificialStress06) {
 // solid_numerics.shepard_stress; docs/validation.md, "Why free surfaces are soft").
 TEST(ValidationSolid, DISABLED_PlasticSqueeze) {
     expect_passes(plastic_squeeze_case(CaseSize::quick));
+}
+
+// The rings' wholeness measure: a ring (radii 3 and 4 cm, dx 2 mm) has no empty sector about its
+// centre; with the particles of a 40-degree wedge moved across to the far side (a cut ring
+// opened) it has one of about 40 degrees. Seconds, in the default suite.
+TEST(ValidationHelpers, OpenSectorIsZeroForARingAndSeesAnOpenedOne) {
+    SceneConfig s;
+    s.name = "ring";
+    s.spacing = 2e-3;
+    s.gravity = {0, 0, 0};
+    s.domain_min = {-0.1, -0.1, 0};
+    s.domain_max = {0.1, 0.1, 0.012};
+    s.periodic = {false, false, true};
+    SolidMaterial rubber;
+    rubber.name = "rubber";
+    rubber.bulk_modulus = 1e6;
+    rubber.shear_modulus = 2e5;
+    s.materials.push_back(rubber);
+    SolidConfig ring;
+    ring.name = "ring";
+    ring.material = "rubber";
+    ring.region.kind = ShapeConfig::Kind::cylinder;
+    ring.region.center = {0, 0, 0.006};
+    ring.region.radius = 0.04;
+    ring.region.inner_radius = 0.03;
+    ring.region.length = 0.012;
+    s.solids.push_back(ring);
+    Simulation sim(s);
+    EXPECT_EQ(open_sector(sim, 0), 0.0);
+    auto x = sim.particles()[sim.fields().position];
+    for (Vec3& p : x)
+        if (std::abs(std::atan2(p.y, p.x)) < 20.0 * std::numbers::pi / 180) p.x = -p.x;
+    EXPECT_NEAR(open_sector(sim, 0), 40, 10);
 }

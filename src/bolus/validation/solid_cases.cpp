@@ -41,6 +41,7 @@ Vec3 body_velocity(const Simulation& sim, int body) {
     return n ? sum / static_cast<double>(n) : sum;
 }
 
+
 WallConfig platen(std::string name, Vec3 min, Vec3 max, double speed) {
     WallConfig w;
     w.name = std::move(name);
@@ -162,6 +163,33 @@ CompressionResult validate_compression(CaseSize size, bool plastic, bool shepard
 // apart, rho 1010, c0 852 m/s, G = 0.22 rho c0^2) meet at 0.059 c0 each. In plane strain: a
 // slab periodic along z, six layers thick (wider than two supports, so no particle meets its
 // own image twice).
+double open_sector(const Simulation& sim, int body) {
+    const auto x = sim.particles()[sim.fields().position];
+    const auto b = sim.particles()[sim.fields().body];
+    Vec3 c{};
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+        if (b[i] == body) {
+            c += x[i];
+            ++n;
+        }
+    if (n == 0) return 360;
+    c = c / static_cast<double>(n);
+    constexpr int bins = 72;
+    std::vector<char> filled(bins, 0);
+    for (std::size_t i = 0; i < x.size(); ++i)
+        if (b[i] == body) {
+            const double a = std::atan2(x[i].y - c.y, x[i].x - c.x);  // [-pi, pi]
+            filled[std::clamp(static_cast<int>((a + pi) / (2 * pi) * bins), 0, bins - 1)] = 1;
+        }
+    int widest = 0, run = 0;
+    for (int k = 0; k < 2 * bins; ++k) {  // twice round, for a gap across the seam
+        run = filled[k % bins] ? 0 : run + 1;
+        widest = std::max(widest, std::min(run, bins));
+    }
+    return widest * 360.0 / bins;
+}
+
 RingsResult validate_rubber_rings(CaseSize size, double artificial_stress) {
     const double dx = size == CaseSize::quick ? 1e-3 : 0.5e-3;
     const double rho = 1010, c0 = 852, speed = 0.059 * c0;
@@ -229,6 +257,7 @@ RingsResult validate_rubber_rings(CaseSize size, double artificial_stress) {
     const auto fragments = sim.update_derived_fields();
     r.fragments = fragments.count;
     r.largest_fraction = fragments.largest_fraction;
+    r.open_sector = std::max(open_sector(sim, 0), open_sector(sim, 1));
     r.left_velocity = body_velocity(sim, 0).x;
     r.right_velocity = body_velocity(sim, 1).x;
     r.particles = sim.particles().size();
@@ -473,6 +502,9 @@ std::vector<CaseResult> rings_cases(CaseSize size) {
                                    "{:.1f} / {:.1f} m/s (started +-50.3); {} particles, {} steps",
                                    with.fragments, with.largest_fraction, with.left_velocity,
                                    with.right_velocity, with.particles, with.steps)});
+        out.push_back({"rings", "rings whole: widest empty sector about a ring's centre",
+                       with.open_sector, 0, "degrees",
+                       "a ring cut once is still one fragment, but it opens; 5-degree bins"});
         out.push_back({"rings", "momentum drift |sum m v| / sum m|v0|", with.momentum_error, 1e-12,
                        "", "the pair forces are antisymmetric: round-off only"});
         out.push_back(

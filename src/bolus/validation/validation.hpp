@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bolus/scene/scene_config.hpp"
+#include "bolus/sim/simulation.hpp"
 
 namespace bolus {
 
@@ -52,9 +53,15 @@ struct RingsResult {
     double final_mechanical_error = 0;  // KE + elastic alone, at the end (the heat not counted)
     double heat_fraction = 0;           // the heat at the end over the energy at t = 0
     double left_velocity = 0, right_velocity = 0;  // mean x velocity at the end
+    // The widest empty sector (degrees) about a ring's centroid, the larger of the two rings': a
+    // ring cut once is still one fragment, but it opens (0 for a whole ring, however flattened).
+    double open_sector = 0;
     std::string failure;  // the numerical failure that stopped the run, if any
 };
 RingsResult validate_rubber_rings(CaseSize size, double artificial_stress);
+// The widest sector (degrees, 5-degree bins) about one body's centroid in the x-y plane that none
+// of its particles lies in: 0 for a closed ring, however flattened; a ring cut and opened has one.
+double open_sector(const Simulation& sim, int body);
 
 // A cylinder (radius 6 mm, length 12 mm) of the jelly-bean gel squeezed between a fixed and a
 // moving mesh platen, elastic (to 3 % strain) or elastic-perfectly plastic (to 32 %).
