@@ -41,7 +41,6 @@ Vec3 body_velocity(const Simulation& sim, int body) {
     return n ? sum / static_cast<double>(n) : sum;
 }
 
-
 WallConfig platen(std::string name, Vec3 min, Vec3 max, double speed) {
     WallConfig w;
     w.name = std::move(name);
