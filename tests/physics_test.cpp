@@ -237,6 +237,18 @@ SolidRates solid_rates_without_walls(const Cloud& c, const std::vector<double>& 
     out.heating = r.artificial_viscosity_heating;
     return out;
 }
+
+// The settings of the solid tests on the lattice block: h = 1.3 dx, no gravity and no artificial
+// stress.
+RateSettings lattice_solid_settings() {
+    RateSettings s;
+    s.h = 0.013;
+    s.spacing = 0.01;
+    s.sound_speed = 10;
+    s.gravity = {0, 0, 0};
+    s.artificial_stress.coefficient = 0;
+    return s;
+}
 }  // namespace
 
 TEST(Rates, ParticlePairsConserveMomentum) {
@@ -373,12 +385,7 @@ TEST(Rates, PlainSolidSumsAreWorkConjugateAndTheCorrectedGradientIsNot) {
         deviatoric[i] = S;
     }
     auto imbalance = [&](bool corrected) {
-        RateSettings s;
-        s.h = 0.013;
-        s.spacing = 0.01;
-        s.sound_speed = 10;
-        s.gravity = {0, 0, 0};
-        s.artificial_stress.coefficient = 0;
+        RateSettings s = lattice_solid_settings();
         s.artificial_viscosity = {0.0, 0.0};
         s.gradient_correction = corrected;
         const SolidRates r = solid_rates_without_walls(c, pressure, deviatoric, G, s);
@@ -412,12 +419,7 @@ TEST(Rates, ArtificialViscosityHeatingIsThePowerItTakesFromTheMotion) {
     for (std::size_t i = 0; i < n; ++i) c.v[i] = {0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)};
     const std::vector<double> pressure(n, 0.0);
     const std::vector<Mat3> deviatoric(n);
-    RateSettings s;
-    s.h = 0.013;
-    s.spacing = 0.01;
-    s.sound_speed = 10;
-    s.gravity = {0, 0, 0};
-    s.artificial_stress.coefficient = 0;
+    RateSettings s = lattice_solid_settings();
     s.artificial_viscosity = {1.0, 2.0};
     const SolidRates r = solid_rates_without_walls(c, pressure, deviatoric, 1e6, s);
     double power = 0;
@@ -435,11 +437,7 @@ TEST(Rates, ArtificialViscosityHeatingIsThePowerItTakesFromTheMotion) {
 TEST(Rates, SolidXsphSmoothsWithinABodyOnly) {
     Cloud c = lattice_cloud();
     const std::size_t n = c.x.size();
-    RateSettings s;
-    s.h = 0.013;
-    s.spacing = 0.01;
-    s.sound_speed = 10;
-    s.gravity = {0, 0, 0};
+    RateSettings s = lattice_solid_settings();
     s.solid_xsph = 0.5;
     const std::vector<double> pressure(n, 0.0);
     const std::vector<Mat3> deviatoric(n);
