@@ -520,12 +520,12 @@ std::vector<CaseResult> rings_cases(CaseSize size) {
         out.push_back(
             {"rings", "pieces after rebound, artificial stress 0.6 (2 wanted)",
              std::abs(static_cast<double>(stronger.fragments) - 2), 0, "pieces",
-             fmt::format("{} fragments, largest {:.2f}; mean x velocity {:.1f} / {:.1f} "
-                         "m/s; energy change with the heat {:+.1f} % (worst {:.1f} %), without "
-                         "{:+.1f} %",
-                         stronger.fragments, stronger.largest_fraction, stronger.left_velocity,
-                         stronger.right_velocity, 100 * stronger.final_energy_error,
-                         100 * stronger.worst_energy_error,
+             fmt::format("{} fragments, largest {:.2f}, widest empty sector {:.0f} degrees; mean x "
+                         "velocity {:.1f} / {:.1f} m/s; energy change with the heat {:+.1f} % "
+                         "(worst {:.1f} %), without {:+.1f} %",
+                         stronger.fragments, stronger.largest_fraction, stronger.open_sector,
+                         stronger.left_velocity, stronger.right_velocity,
+                         100 * stronger.final_energy_error, 100 * stronger.worst_energy_error,
                          100 * stronger.final_mechanical_error)});
         const bool differs = !without.failure.empty() || without.fragments != with.fragments;
         out.push_back({"rings", "artificial stress matters: pieces without it differ",
