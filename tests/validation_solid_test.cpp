@@ -34,16 +34,16 @@ TEST(ValidationSolid, DISABLED_RubberRings) {
     for (const CaseResult& r : rings_cases(CaseSize::quick)) expect_passes(r);
 }
 
-// At an artificial stress of 0.6 the rings rebound whole, two pieces of half the particles
-// each, with momentum kept to round-off (their energy still falls by about 40 %).
-// Known failure since 2026-12-18, kept visible: at 0.6 the rings rebound whole or one of them
-// parts in two halves just after the rebound (2.1-2.25 ms), and a change of round-off decides
-// which (2 pieces before the vectorised kernel terms, 3 after; docs/validation.md).
+// At an artificial stress of 0.6 the rings should rebound whole: two pieces of half the
+// particles each, each ring closed, momentum kept to round-off.
+// Known failure, kept visible: the count is 2 or 3 by round-off (docs/validation.md), and on
+// 2026-12-19, at 2 pieces, one ring was cut open (a 55-degree empty sector).
 TEST(ValidationSolid, DISABLED_RubberRingsReboundWholeAtArtificialStress06) {
     const RingsResult r = validate_rubber_rings(CaseSize::quick, 0.6);
     EXPECT_TRUE(r.failure.empty()) << r.failure;
     EXPECT_EQ(r.fragments, 2u);
     EXPECT_NEAR(r.largest_fraction, 0.5, 0.01);
+    EXPECT_EQ(r.open_sector, 0.0);  // a ring cut once is still one piece
     EXPECT_LT(r.momentum_error, 1e-12);
     EXPECT_LT(r.left_velocity, -10);  // moving apart after the rebound
     EXPECT_GT(r.right_velocity, 10);
