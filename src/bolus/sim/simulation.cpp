@@ -564,6 +564,7 @@ void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
             if (clamped[i]) {
                 clamps_[clamped[i] - 1].force += m[i] * a[i];
                 a[i] = Vec3{};
+                if (uses_xsph()) xsph_drift_[i] = Vec3{};  // it moves with its clamp only
             }
     }
 }
