@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <span>
 
 #include "bolus/core/error.hpp"
 #include "bolus/sim/simulation.hpp"
@@ -27,18 +28,21 @@ ShapeConfig ring_region(Vec3 center, double outer, double inner, double length) 
     return s;
 }
 
-// The mean velocity of one body's particles.
-Vec3 body_velocity(const Simulation& sim, int body) {
-    const auto v = sim.particles()[sim.fields().velocity];
+// The mean of a vector field (position, velocity) over one body's particles; zero for none.
+Vec3 body_mean(const Simulation& sim, std::span<const Vec3> field, int body) {
     const auto b = sim.particles()[sim.fields().body];
     Vec3 sum{};
     std::size_t n = 0;
-    for (std::size_t i = 0; i < v.size(); ++i)
+    for (std::size_t i = 0; i < field.size(); ++i)
         if (b[i] == body) {
-            sum += v[i];
+            sum += field[i];
             ++n;
         }
     return n ? sum / static_cast<double>(n) : sum;
+}
+
+Vec3 body_velocity(const Simulation& sim, int body) {
+    return body_mean(sim, sim.particles()[sim.fields().velocity], body);
 }
 
 WallConfig platen(std::string name, Vec3 min, Vec3 max, double speed) {
@@ -158,22 +162,10 @@ CompressionResult validate_compression(CaseSize size, bool plastic, bool shepard
     return r;
 }
 
-// Gray, Monaghan & Swift (2001), sec. 5.2: two rubber rings (radii 3 and 4 cm, centres 10 cm
-// apart, rho 1010, c0 852 m/s, G = 0.22 rho c0^2) meet at 0.059 c0 each. In plane strain: a
-// slab periodic along z, six layers thick (wider than two supports, so no particle meets its
-// own image twice).
 double open_sector(const Simulation& sim, int body) {
     const auto x = sim.particles()[sim.fields().position];
     const auto b = sim.particles()[sim.fields().body];
-    Vec3 c{};
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < x.size(); ++i)
-        if (b[i] == body) {
-            c += x[i];
-            ++n;
-        }
-    if (n == 0) return 360;
-    c = c / static_cast<double>(n);
+    const Vec3 c = body_mean(sim, x, body);  // no particles: every bin empty, 360
     constexpr int bins = 72;
     std::vector<char> filled(bins, 0);
     for (std::size_t i = 0; i < x.size(); ++i)
@@ -189,6 +181,10 @@ double open_sector(const Simulation& sim, int body) {
     return widest * 360.0 / bins;
 }
 
+// Gray, Monaghan & Swift (2001), sec. 5.2: two rubber rings (radii 3 and 4 cm, centres 10 cm
+// apart, rho 1010, c0 852 m/s, G = 0.22 rho c0^2) meet at 0.059 c0 each. In plane strain: a
+// slab periodic along z, six layers thick (wider than two supports, so no particle meets its
+// own image twice).
 RingsResult validate_rubber_rings(CaseSize size, double artificial_stress) {
     const double dx = size == CaseSize::quick ? 1e-3 : 0.5e-3;
     const double rho = 1010, c0 = 852, speed = 0.059 * c0;
