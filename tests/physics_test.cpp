@@ -226,7 +226,7 @@ SolidRates solid_rates_without_walls(const Cloud& c, const std::vector<double>& 
     const std::vector<std::int32_t> body =
         bodies.empty() ? std::vector<std::int32_t>(n, 0) : bodies;
     const std::vector<double> damage(n, 0.0);
-    const SolidView sv{material, body, deviatoric, damage, {{50.0, shear_modulus}}};
+    const SolidView sv{material, body, deviatoric, damage, {{50.0, shear_modulus}}, {}, {}};
     const CloudLists l = lists_without_walls(c.x, s.h);
     SolidRates out{std::vector<Vec3>(n), std::vector<double>(n), std::vector<Mat3>(n),
                    std::vector<Vec3>(n)};

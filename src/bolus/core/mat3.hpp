@@ -63,6 +63,35 @@ constexpr Mat3 transpose(const Mat3& a) {
     return r;
 }
 
+// a (x) b: (a b^T)(i, j) = a_i b_j.
+constexpr Mat3 outer(const Vec3& a, const Vec3& b) {
+    Mat3 r;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) r(i, j) = a[i] * b[j];
+    return r;
+}
+
+constexpr double determinant(const Mat3& a) {
+    return a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1)) -
+           a(0, 1) * (a(1, 0) * a(2, 2) - a(1, 2) * a(2, 0)) +
+           a(0, 2) * (a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0));
+}
+
+// The inverse by the adjugate; the caller checks that the determinant is not zero.
+constexpr Mat3 inverse(const Mat3& a) {
+    Mat3 r;
+    r(0, 0) = a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1);
+    r(0, 1) = a(0, 2) * a(2, 1) - a(0, 1) * a(2, 2);
+    r(0, 2) = a(0, 1) * a(1, 2) - a(0, 2) * a(1, 1);
+    r(1, 0) = a(1, 2) * a(2, 0) - a(1, 0) * a(2, 2);
+    r(1, 1) = a(0, 0) * a(2, 2) - a(0, 2) * a(2, 0);
+    r(1, 2) = a(0, 2) * a(1, 0) - a(0, 0) * a(1, 2);
+    r(2, 0) = a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0);
+    r(2, 1) = a(0, 1) * a(2, 0) - a(0, 0) * a(2, 1);
+    r(2, 2) = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
+    return (1 / determinant(a)) * r;
+}
+
 // Rotation by `angle` (radians) about the unit axis `u` (Rodrigues' formula).
 inline Mat3 rotation_about_axis(const Vec3& u, double angle) {
     const double c = std::cos(angle), s = std::sin(angle), t = 1 - c;

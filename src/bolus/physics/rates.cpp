@@ -353,6 +353,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     const bool correct_gradient = s.gradient_correction;
     const bool tension_free_separation = s.tension_free_separation;
     const bool shepard_stress = s.shepard_stress;
+    const bool total_lagrangian = s.total_lagrangian;
     const double solid_xsph = s.solid_xsph;
     const double h = s.h;
     // One viscosity for every particle and no fluid artificial viscosity: the fluid pairs then
@@ -494,6 +495,8 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                         // Without solids, ti (unused) stands in and `solid` is not read.
                         const RateWorkspace::SolidState& tj = Solids ? solid[j] : ti;
                         if constexpr (Solids) {
+                            // Bonds in total Lagrangian form are summed apart (SolidView).
+                            if (total_lagrangian && bonded(ti, tj)) continue;
                             // Two solid particles that are not bonded (two bodies, or a broken
                             // bond) and move apart: the opening gap relieves compression but puts
                             // neither in tension, as the faces of a crack or two separating bodies.
@@ -692,7 +695,15 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         out.density_rate[i] = d;
         if constexpr (Solids) {
             const std::int32_t mat = sv.material[i];
-            if (mat >= 0) {
+            if (mat >= 0 && total_lagrangian) {
+                // The bonds' share: their force, and L for eq. 10 and the density rate
+                // (d rho / dt = -rho tr L, the rate of rho0 / det F).
+                const Mat3& g = sv.bond_velocity_gradient[i];
+                out.acceleration[i] += sv.bond_acceleration[i];
+                out.density_rate[i] -= p.density[i] * (g(0, 0) + g(1, 1) + g(2, 2));
+                out.stress_rate[i] = to_mat3(jaumann_stress_rate(
+                    symmetric_part(sv.deviatoric_stress[i]), g, sv.materials[mat].shear_modulus));
+            } else if (mat >= 0) {
                 Mat3 g{};
                 for (int t = 0; t < threads; ++t) g += sums[t].velocity_gradient[i];
                 if (correct_gradient) {

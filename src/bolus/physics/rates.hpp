@@ -51,6 +51,10 @@ struct SolidView {
     std::span<const Mat3> deviatoric_stress;  // S at the evaluation's state
     std::span<const double> damage;
     std::vector<Material> materials;
+    // With RateSettings::total_lagrangian: the bonded pairs' share, by storage index, from
+    // physics/total_lagrangian_rates.hpp (this pass then skips bonded pairs).
+    std::span<const Vec3> bond_acceleration;
+    std::span<const Mat3> bond_velocity_gradient;
     bool any() const { return !material.empty(); }
 };
 
@@ -87,6 +91,8 @@ struct RateSettings {
     bool shepard_stress = false;
     double solid_xsph = 0;             // XSPH epsilon over bonded solid pairs; 0 off
     bool solid_wall_viscosity = true;  // solid-wall pairs in the artificial viscosity sum
+    // Bonded pairs in total Lagrangian form (SolidView::bond_*), not in this pass.
+    bool total_lagrangian = false;
 };
 
 struct Rates {

@@ -869,6 +869,23 @@ Table build_scene_schema() {
                              "force than its stress: a plate bends too easily, a squeezed "
                              "cylinder pushes back too weakly. false: eq. 6 as the paper prints "
                              "it."));
+    add(solid, s::boolean("total_lagrangian")
+                   .with_default(d.total_lagrangian)
+                   .describe("Bonded pairs in total Lagrangian form (beyond the paper; Bonet & Lok "
+                             "1999, physics/solid/total_lagrangian.hpp): the kernel at the bonds "
+                             "of t = 0 and a corrected deformation gradient F, so that a stretched "
+                             "bond keeps its stiffness (no tensile instability: the artificial "
+                             "stress is not used) and the stress divergence is the work-conjugate "
+                             "of F. For elastic and brittle solids; a solid that flows far from "
+                             "its starting shape outgrows its bonds. false: eq. 6 as the paper "
+                             "prints it."));
+    add(solid, s::number("hourglass")
+                   .with_default(d.hourglass)
+                   .with_unit("1")
+                   .at_least(0)
+                   .describe("With total_lagrangian: Ganzenmueller's (2015) hourglass control "
+                             "coefficient alpha, which pulls each bond towards the separation its "
+                             "particles' deformation gradients predict; 0 is off."));
     add(solid, s::number("xsph")
                    .with_default(d.solid_xsph)
                    .with_unit("1")
@@ -1037,6 +1054,8 @@ class Converter {
         c.tension_free_separation = sn.boolean("tension_free_separation");
         c.shepard_stress = sn.boolean("shepard_stress");
         c.solid_xsph = sn.number("xsph");
+        c.total_lagrangian = sn.boolean("total_lagrangian");
+        c.hourglass = sn.number("hourglass");
         c.wall_viscosity = sn.boolean("wall_viscosity");
         c.solid_min_density_ratio = sn.number("min_density_ratio");
         c.fragment_min_particles = static_cast<int>(sn.integer("fragment_min_particles"));

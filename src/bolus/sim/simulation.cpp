@@ -170,6 +170,15 @@ Simulation::Simulation(SceneConfig scene) : scene_(expand_mouth(std::move(scene)
         for (const SolidMaterial& m : materials_)
             solid_view_.materials.push_back({m.sound_speed(), m.shear_modulus});
     }
+    if (total_lagrangian()) {
+        settings_.total_lagrangian = true;
+        total_lagrangian_settings_ = {s.kernel, h_, s.artificial_viscosity, s.hourglass, box_};
+        const auto x = store_[f_.position];
+        total_lagrangian_.build_bonds(
+            total_lagrangian_view(x, store_[f_.velocity], store_[f_.density], store_[f_.pressure],
+                                  store_[f_.deviatoric_stress]),
+            support_, box_);
+    }
 
     // The first evaluation, at t = 0, gives the rates the first prediction uses.
     rebuild_lists();
@@ -309,6 +318,9 @@ void Simulation::declare_solid_fields() {
         -1);
     f_.clamped = store_.add<std::int32_t>(
         {"clamped", "1", "clamp number + 1 of a held particle, 0 for a free one", false});
+    if (scene_.total_lagrangian)
+        f_.reference_position = store_.add<Vec3>(
+            {"reference_position", "m", "position at t = 0, whose bonds carry the stress", false});
 }
 
 void Simulation::fill_solids() {
@@ -367,6 +379,7 @@ void Simulation::fill_solids() {
             mat[i] = point_material[k];
             yield[i] = sm.yield_stress;
             clamp_flag[i] = clamped[k];
+            if (total_lagrangian()) store_[f_.reference_position][i] = points[k];
         }
         // Flaws for each brittle material of the body, over that material's volume.
         for (std::size_t mi = 0; mi < materials_.size(); ++mi) {
@@ -552,8 +565,15 @@ void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
     rates_.density_rate = store_[f_.density_rate];
     if (uses_xsph()) xsph_drift_.assign(n, Vec3{});
     rates_.xsph_drift = xsph_drift_;
+    if (total_lagrangian()) {
+        total_lagrangian_.evaluate(total_lagrangian_view(x, v, rho, pressure, stress),
+                                   total_lagrangian_settings_);
+        solid_view_.bond_acceleration = total_lagrangian_.acceleration();
+        solid_view_.bond_velocity_gradient = total_lagrangian_.velocity_gradient();
+    }
     evaluate_rates(view, solid_view_, pairs_, wall_view_, wall_pairs_, settings_, rates_,
                    workspace_);
+    if (total_lagrangian()) rates_.artificial_viscosity_heating += total_lagrangian_.heating();
     if (has_solids()) {
         // Clamped particles follow their clamp: the force on them is the clamp's load.
         const auto clamped = store_[f_.clamped];
@@ -858,7 +878,10 @@ double Simulation::next_time_step(const ParticleScan& scan) const {
         // eq. 13 at the fastest solid's sound speed.
         double c_solid = 0;
         for (const SolidMaterial& m : materials_) c_solid = std::max(c_solid, m.sound_speed());
-        dt = std::min(dt, scene_.solid_courant * h / c_solid);
+        // In total Lagrangian form the inverse shape matrix K stiffens the surface particles:
+        // their frequencies rise as the square root of it.
+        const double k = total_lagrangian() ? total_lagrangian_.stiffness_scale() : 1.0;
+        dt = std::min(dt, scene_.solid_courant * h / (c_solid * std::sqrt(k)));
     }
     if (walls_.size() > 0) dt = std::min(dt, penalty_time_step());
     // A particle pressed deep into a wall, or pinched between two faces closer than 2 r0 (a
@@ -980,6 +1003,34 @@ void Simulation::restore(const nlohmann::json& state) {
         artificial_viscosity_heat_ = state.at("artificial_viscosity_heat").get<double>();
     walls_.move_all_vertices(time_);
     rebuild_requested_ = true;
+    if (total_lagrangian())  // the bonds of the reference positions, as at the start
+        total_lagrangian_.build_bonds(
+            total_lagrangian_view(store_[f_.position], store_[f_.velocity], store_[f_.density],
+                                  store_[f_.pressure], store_[f_.deviatoric_stress]),
+            support_, box_);
+}
+
+TotalLagrangianView Simulation::total_lagrangian_view(std::span<const Vec3> x,
+                                                      std::span<const Vec3> v,
+                                                      std::span<const double> rho,
+                                                      std::span<const double> pressure,
+                                                      std::span<const Mat3> stress) const {
+    TotalLagrangianView view{x,
+                             v,
+                             store_[f_.reference_position],
+                             rho,
+                             pressure,
+                             store_[f_.mass],
+                             store_[f_.rest_density],
+                             store_[f_.damage],
+                             stress,
+                             store_[f_.material],
+                             store_[f_.id],
+                             store_[f_.body],
+                             {}};
+    for (const SolidMaterial& m : materials_)
+        view.materials.push_back({m.youngs_modulus(), m.sound_speed()});
+    return view;
 }
 
 }  // namespace bolus

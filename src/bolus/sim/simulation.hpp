@@ -18,6 +18,7 @@
 #include "bolus/physics/solid/flaws.hpp"
 #include "bolus/physics/solid/material.hpp"
 #include "bolus/physics/tait.hpp"
+#include "bolus/physics/total_lagrangian_rates.hpp"
 #include "bolus/scene/scene_config.hpp"
 #include "bolus/sim/walls.hpp"
 
@@ -34,6 +35,7 @@ struct ParticleFields {
     FieldId<Mat3> deviatoric_stress, stress_rate, previous_stress_rate;
     FieldId<double> plastic_strain, yield_stress, damage, von_mises;
     FieldId<Vec3> principal_stress;
+    FieldId<Vec3> reference_position;  // solids in total Lagrangian form
 };
 
 // A body of particles (a fluid region or a solid); its index is the particle field `body`.
@@ -155,6 +157,11 @@ class Simulation {
     void evaluate(std::span<const Vec3> x, std::span<const Vec3> v, std::span<const double> rho,
                   std::span<const Mat3> stress);
     bool uses_xsph() const { return scene_.xsph > 0 || scene_.solid_xsph > 0; }
+    bool total_lagrangian() const { return f_.reference_position.valid(); }
+    TotalLagrangianView total_lagrangian_view(std::span<const Vec3> x, std::span<const Vec3> v,
+                                              std::span<const double> rho,
+                                              std::span<const double> pressure,
+                                              std::span<const Mat3> stress) const;
     void remember_rates();  // the last rates become the previous ones, copied
     void retire_rates();    // the same by exchanging the fields, before an evaluation
     // What the end of a step needs from every particle, in one pass.
@@ -196,6 +203,8 @@ class Simulation {
     std::vector<double> half_density_, half_pressure_;
     std::vector<Mat3> half_stress_;
     SolidView solid_view_;
+    TotalLagrangianRates total_lagrangian_;
+    TotalLagrangianSettings total_lagrangian_settings_;
     // The active wall samples' state, in wall-list numbering (see rebuild_lists).
     struct PackedSamples {
         std::vector<Vec3> position, velocity, normal;

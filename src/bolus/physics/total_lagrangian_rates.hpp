@@ -1,0 +1,82 @@
+// The bonded solid pairs in total Lagrangian form (physics/solid/total_lagrangian.hpp), with
+// `solid_numerics.total_lagrangian`: the bonds of the reference configuration, and the
+// accelerations and velocity gradients they give each evaluation.
+//
+// A bond joins two solid particles of one body that were within the kernel support at t = 0;
+// it carries stress while both are intact (D < 1), wherever the two have moved since. The
+// updated Lagrangian pair pass (rates.cpp) then leaves every bonded pair to this one and keeps
+// the rest: two bodies, broken bonds, solid and fluid, walls.
+//
+// The bonds are listed by particle id, so they survive the spatial sort, and each particle's
+// list is in id order: the sums are the same for any storage order and the same thread count
+// (a checkpointed run resumes bitwise). Both passes gather (full lists, no scatter).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "bolus/core/mat3.hpp"
+#include "bolus/core/sym_tensor3.hpp"
+#include "bolus/core/vec3.hpp"
+#include "bolus/kernels/kernel.hpp"
+#include "bolus/neighbours/neighbour_list.hpp"
+#include "bolus/physics/solid/artificial_viscosity.hpp"
+
+namespace bolus {
+
+struct TotalLagrangianView {
+    std::span<const Vec3> position, velocity, reference_position;
+    std::span<const double> density, pressure, mass, rest_density, damage;
+    std::span<const Mat3> deviatoric_stress;
+    std::span<const std::int32_t> material, id, body;
+    struct Material {
+        double youngs_modulus, sound_speed;
+    };
+    std::vector<Material> materials;
+};
+
+struct TotalLagrangianSettings {
+    KernelKind kernel = KernelKind::cubic_spline;
+    double h = 0;
+    ArtificialViscosity artificial_viscosity{};
+    double hourglass = 0;  // Ganzenmueller's alpha
+    PeriodicBox box;
+};
+
+class TotalLagrangianRates {
+  public:
+    // The bonds of the reference configuration (view.reference_position): every pair of solid
+    // particles of one body closer than `support` (minimum image along periodic axes).
+    void build_bonds(const TotalLagrangianView& view, double support, const PeriodicBox& box);
+
+    // The bonded pairs' accelerations (eq. above, with the hourglass control and Monaghan's
+    // viscosity between approaching partners) and the velocity gradients L = dF/dt F^-1, by
+    // storage index; zero for fluid and broken particles.
+    void evaluate(const TotalLagrangianView& view, const TotalLagrangianSettings& settings);
+
+    std::span<const Vec3> acceleration() const { return acceleration_; }
+    std::span<const Mat3> velocity_gradient() const { return velocity_gradient_; }
+    std::span<const Mat3> deformation_gradient() const { return deformation_gradient_; }
+    // The power (W) that the artificial viscosity took out of the bonded pairs' motion.
+    double heating() const { return heating_; }
+    // The largest over intact particles of a bound on K's largest eigenvalue (its largest
+    // absolute row sum): K amplifies a surface particle's stiffness, most at a lattice corner
+    // (about 5.6 on a cube at h = 1.3 dx), and eq. 13's step is divided by its square root
+    // (measured on that cube of gel: stable at 0.3 h / c, blown up at 0.5 h / c without it).
+    double stiffness_scale() const { return stiffness_scale_; }
+    std::size_t bond_count() const { return partner_.size() / 2; }
+    bool built() const { return !offsets_.empty(); }
+
+  private:
+    std::vector<std::uint64_t> offsets_;  // by id: the partners of id a are [offsets_[a], [a+1])
+    std::vector<std::uint32_t> partner_;  // ids
+    std::vector<std::int64_t> index_of_;  // id -> storage index, -1 for a particle removed
+    std::vector<Mat3> inverse_shape_, deformation_gradient_, stress_times_k_;
+    std::vector<Vec3> acceleration_;
+    std::vector<Mat3> velocity_gradient_;
+    std::vector<double> heat_, scale_;
+    double heating_ = 0, stiffness_scale_ = 1;
+};
+
+}  // namespace bolus

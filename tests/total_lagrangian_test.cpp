@@ -1,0 +1,233 @@
+// Total Lagrangian solids (physics/solid/total_lagrangian.hpp, physics/total_lagrangian_rates.hpp):
+// the corrected deformation gradient is exact for any affine motion on every particle, corners
+// included; the bond forces conserve momentum and vanish for a rigid motion of a stress-free
+// body; the hourglass force vanishes for an affine motion and pulls a displaced particle back;
+// and a run with the option keeps a stretched bar whole where the paper's form tears it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bolus/core/mat3.hpp"
+#include "bolus/physics/solid/total_lagrangian.hpp"
+#include "bolus/physics/total_lagrangian_rates.hpp"
+#include "bolus/scene/builtin_scenes.hpp"
+#include "bolus/sim/runner.hpp"
+#include "bolus/sim/simulation.hpp"
+#include "test_files.hpp"
+
+using namespace bolus;
+
+namespace {
+
+double max_difference(const Mat3& a, const Mat3& b) {
+    double d = 0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) d = std::max(d, std::abs(a(i, j) - b(i, j)));
+    return d;
+}
+
+// A block of n^3 particles of a gel on a cubic lattice, stress-free, as views over its own
+// arrays.
+struct Block {
+    std::vector<Vec3> X, x, v;
+    std::vector<double> rho, p, m, rho0, damage;
+    std::vector<Mat3> S;
+    std::vector<std::int32_t> material, id, body;
+    double dx = 1e-3, h = 1.3e-3;
+
+    explicit Block(int n) {
+        for (int k = 0; k < n; ++k)
+            for (int j = 0; j < n; ++j)
+                for (int i = 0; i < n; ++i) X.push_back(dx * Vec3{i + 0.5, j + 0.5, k + 0.5});
+        const std::size_t N = X.size();
+        x = X;
+        v.assign(N, Vec3{});
+        rho.assign(N, 1000);
+        p.assign(N, 0);
+        m.assign(N, 1000 * dx * dx * dx);
+        rho0.assign(N, 1000);
+        damage.assign(N, 0);
+        S.assign(N, Mat3{});
+        material.assign(N, 0);
+        body.assign(N, 0);
+        for (std::size_t a = 0; a < N; ++a) id.push_back(static_cast<std::int32_t>(a));
+    }
+    TotalLagrangianView view() const {
+        return {x, v, X, rho, p, m, rho0, damage, S, material, id, body, {{3e6, 50.0}}};
+    }
+};
+
+Mat3 some_matrix(double a, double b, double c) {
+    Mat3 A;
+    A(0, 0) = 1 + a, A(0, 1) = 0.2 * b, A(0, 2) = -0.1;
+    A(1, 0) = -0.3 * c, A(1, 1) = 0.9, A(1, 2) = 0.05 * a;
+    A(2, 0) = 0.1, A(2, 1) = 0.15, A(2, 2) = 1.1 - c;
+    return A;
+}
+
+}  // namespace
+
+TEST(TotalLagrangian, DeformationAndVelocityGradientsAreExactForAnAffineMotion) {
+    Block b(6);
+    const Mat3 A = some_matrix(0.2, 0.5, 0.3), G = some_matrix(-0.4, 1.0, 0.7);
+    const Vec3 shift{0.01, -0.02, 0.005};
+    for (std::size_t a = 0; a < b.X.size(); ++a) {
+        b.x[a] = A * b.X[a] + shift;
+        b.v[a] = G * b.x[a];
+    }
+    TotalLagrangianRates tl;
+    tl.build_bonds(b.view(), 2 * b.h, PeriodicBox{});
+    EXPECT_GT(tl.bond_count(), 20u * b.X.size() / 2);
+    tl.evaluate(b.view(), {KernelKind::cubic_spline, b.h, {}, 0.1, PeriodicBox{}});
+    double worst_F = 0, worst_L = 0;
+    for (std::size_t a = 0; a < b.X.size(); ++a) {
+        worst_F = std::max(worst_F, max_difference(tl.deformation_gradient()[a], A));
+        worst_L = std::max(worst_L, max_difference(tl.velocity_gradient()[a], G));
+    }
+    // Corners and edges too: the correction makes the fit exact wherever a particle has
+    // neighbours in three independent directions.
+    EXPECT_LT(worst_F, 1e-12);
+    EXPECT_LT(worst_L, 1e-12);
+}
+
+TEST(TotalLagrangian, BondForcesConserveMomentumAndARigidMotionOfAStressFreeBodyHasNone) {
+    Block b(5);
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    // A rigid rotation and translation, moving rigidly: no strain, no stress, no force.
+    const Mat3 R = rotation_about_axis(Vec3{1, 2, 3} / std::sqrt(14.0), 0.7);
+    for (std::size_t a = 0; a < b.X.size(); ++a) {
+        b.x[a] = R * b.X[a] + Vec3{0.003, 0, 0};
+        b.v[a] = Vec3{0.1, 0.2, 0.3};
+    }
+    TotalLagrangianRates tl;
+    tl.build_bonds(b.view(), 2 * b.h, PeriodicBox{});
+    tl.evaluate(b.view(), {KernelKind::cubic_spline, b.h, {}, 0.1, PeriodicBox{}});
+    for (const Vec3& acc : tl.acceleration()) EXPECT_LT(norm(acc), 1e-3);  // E / (rho dx) = 3e6
+    // Random stresses and velocities: the pair forces still cancel.
+    for (std::size_t a = 0; a < b.X.size(); ++a) {
+        b.p[a] = 1e3 * u(rng);
+        Mat3 s;
+        s(0, 0) = u(rng), s(1, 1) = u(rng), s(0, 1) = s(1, 0) = u(rng);
+        s(2, 2) = -s(0, 0) - s(1, 1);
+        b.S[a] = 1e3 * s;
+        b.v[a] = Vec3{u(rng), u(rng), u(rng)};
+        b.x[a] = b.X[a] + 1e-5 * Vec3{u(rng), u(rng), u(rng)};
+    }
+    tl.evaluate(b.view(), {KernelKind::cubic_spline, b.h, {}, 0.1, PeriodicBox{}});
+    Vec3 total{}, scale{};
+    for (std::size_t a = 0; a < b.X.size(); ++a) {
+        total += b.m[a] * tl.acceleration()[a];
+        scale += b.m[a] * Vec3{std::abs(tl.acceleration()[a].x), std::abs(tl.acceleration()[a].y),
+                               std::abs(tl.acceleration()[a].z)};
+    }
+    EXPECT_LT(norm(total), 1e-12 * norm(scale));
+    EXPECT_GT(tl.heating(), 0);  // approaching bonds lose energy to the artificial viscosity
+}
+
+TEST(TotalLagrangian, HourglassForceVanishesForAnAffineMotionAndPullsAStretchedBondBack) {
+    const Mat3 A = some_matrix(0.1, 0.3, 0.2);
+    const Vec3 X_ab{1e-3, 0.5e-3, 0};
+    const Vec3 f0 = hourglass_force(A, A, X_ab, A * X_ab, 1e-9, 1e-9, 3e6, 3e6, 1e8, 0.1);
+    EXPECT_LT(norm(f0), 1e-20);
+    // b is farther from a than both gradients predict: a is pulled towards b (against x_ab).
+    const Vec3 x_ab = 1.1 * (A * X_ab);
+    const Vec3 f = hourglass_force(A, A, X_ab, x_ab, 1e-9, 1e-9, 3e6, 3e6, 1e8, 0.1);
+    EXPECT_LT(dot(f, x_ab), 0);
+}
+
+TEST(TotalLagrangian, FirstPiolaKirchhoffOfAUniaxialStretch) {
+    // Stretched by lambda along x with a true tension s: the force per reference area along x is
+    // s times the current over the reference cross-section (1 here: no lateral contraction).
+    Mat3 F = Mat3::identity();
+    F(0, 0) = 1.2;
+    const Mat3 P = first_piola_kirchhoff(SymTensor3{5.0, 0, 0, 0, 0, 0}, F);
+    EXPECT_NEAR(P(0, 0), 5.0, 1e-12);
+    EXPECT_NEAR(P(1, 1), 0.0, 1e-12);
+    // Under shear F = I + gamma e_x e_y, P = J sigma F^-T.
+    Mat3 Fs = Mat3::identity();
+    Fs(0, 1) = 0.3;
+    const SymTensor3 sigma{1, 2, 3, 0.5, 0, 0};
+    const Mat3 Ps = first_piola_kirchhoff(sigma, Fs);
+    const Mat3 back = Ps * transpose(Fs);  // = J sigma, J = 1
+    EXPECT_LT(max_difference(back, to_mat3(sigma)), 1e-12);
+}
+
+TEST(TotalLagrangian, APulledBarStaysWholeWhereThePapersFormTearsIt) {
+    // A gel bar 24 x 4 x 4 spacings, its two end blocks pulled apart at 0.3 c: by 25 % strain the
+    // paper's form (artificial stress 0.3) has parted; the total Lagrangian bar is one piece.
+    auto pull = [](bool total_lagrangian) {
+        const double dx = 0.5e-3;
+        SolidMaterial gel;
+        gel.name = "gel";
+        gel.density = 1000;
+        gel.bulk_modulus = 1e6;
+        gel.shear_modulus = 0.5e6;
+        SceneConfig s;
+        s.name = "pull";
+        s.source_file = "test:pull";
+        s.spacing = dx;
+        s.gravity = {0, 0, 0};
+        s.max_speed = 1;
+        s.domain_min = {-0.05, -0.05, -0.05};
+        s.domain_max = {0.05, 0.05, 0.05};
+        s.materials.push_back(gel);
+        s.total_lagrangian = total_lagrangian;
+        SolidConfig bar;
+        bar.name = "bar";
+        bar.material = "gel";
+        bar.region.kind = ShapeConfig::Kind::box;
+        bar.region.min = {0, 0, 0};
+        bar.region.max = {24 * dx, 4 * dx, 4 * dx};
+        const double speed = 0.05 * gel.sound_speed();
+        for (int end = 0; end < 2; ++end) {
+            ClampConfig grip;
+            grip.region.kind = ShapeConfig::Kind::box;
+            grip.region.min = {end ? 21 * dx : -dx, -dx, -dx};
+            grip.region.max = {end ? 25 * dx : 3 * dx, 5 * dx, 5 * dx};
+            grip.velocity = {end ? speed : -speed, 0, 0};
+            bar.clamps.push_back(grip);
+        }
+        s.solids.push_back(bar);
+        Simulation sim(s);
+        const double t_end = 0.25 * 24 * dx / (2 * speed);
+        while (sim.time() < t_end) sim.step();
+        return sim.update_derived_fields().count;
+    };
+    EXPECT_EQ(pull(true), 1u);
+    EXPECT_GE(pull(false), 2u);
+}
+
+TEST(TotalLagrangian, AResumedRunMatchesAnUninterruptedOneBitwise) {
+    // The bonds are rebuilt from the checkpointed reference positions, in id order: the resumed
+    // run sums them as the uninterrupted one did.
+    const std::vector<std::string> set = {
+        "simulation.spacing=0.001", "solid_numerics.total_lagrangian=true",
+        "output.checkpoint_every_steps=20", "simulation.output_interval=0.0002"};
+    const SceneSource source = read_scene_source("gummy-squeeze", set);
+    const std::filesystem::path whole_dir = test_files::fresh_dir("tl_whole");
+    const std::filesystem::path part_dir = test_files::fresh_dir("tl_part");
+    std::filesystem::remove_all(whole_dir);
+    std::filesystem::remove_all(part_dir);
+    RunOptions whole;
+    whole.out_dir = whole_dir;
+    whole.quiet = true;
+    whole.stop_after_steps = 60;
+    run_scene(source, whole);
+    RunOptions part = whole;
+    part.out_dir = part_dir;
+    part.stop_after_steps = 30;  // stopped after the checkpoint at step 20
+    run_scene(source, part);
+    RunOptions rest;
+    rest.quiet = true;
+    rest.stop_after_steps = 40;  // 20 + 40 = 60 steps in all
+    resume_run(part_dir, rest);
+    EXPECT_EQ(test_files::read_file(whole_dir / "probes.csv"),
+              test_files::read_file(part_dir / "probes.csv"));
+    std::filesystem::remove_all(whole_dir);
+    std::filesystem::remove_all(part_dir);
+}
