@@ -185,7 +185,7 @@ double open_sector(const Simulation& sim, int body) {
 // apart, rho 1010, c0 852 m/s, G = 0.22 rho c0^2) meet at 0.059 c0 each. In plane strain: a
 // slab periodic along z, six layers thick (wider than two supports, so no particle meets its
 // own image twice).
-RingsResult validate_rubber_rings(CaseSize size, double artificial_stress) {
+RingsResult validate_rubber_rings(CaseSize size, double artificial_stress, bool total_lagrangian) {
     const double dx = size == CaseSize::quick ? 1e-3 : 0.5e-3;
     const double rho = 1010, c0 = 852, speed = 0.059 * c0;
     SceneConfig s;
@@ -199,6 +199,7 @@ RingsResult validate_rubber_rings(CaseSize size, double artificial_stress) {
     s.domain_max = {0.4, 0.4, depth};
     s.periodic = {false, false, true};
     s.artificial_stress.coefficient = artificial_stress;
+    s.total_lagrangian = total_lagrangian;
     SolidMaterial rubber;
     rubber.name = "rubber";
     rubber.density = rho;
@@ -349,7 +350,8 @@ namespace bolus {
 // Gray et al. (2001), sec. 5.1: a plate (L 0.2 m, H 0.02 m, rho 1000, E 2 MPa, nu 0.3975)
 // clamped at one end, started in its first bending mode (kL = 1.875) with the tip at V_f c0.
 // Plane strain (a slab periodic along z), so the thin-plate period uses E / (1 - nu^2).
-PlateResult validate_oscillating_plate(CaseSize size, double vf, bool shepard_stress) {
+PlateResult validate_oscillating_plate(CaseSize size, double vf, bool shepard_stress,
+                                       bool total_lagrangian) {
     const double L = 0.2, H = 0.02, rho = 1000, E = 2e6, nu = 0.3975;
     const double dx = H / (size == CaseSize::quick ? 6 : 10);
     SolidMaterial m;
@@ -362,6 +364,8 @@ PlateResult validate_oscillating_plate(CaseSize size, double vf, bool shepard_st
     s.name = "oscillating-plate";
     s.source_file = "validation:oscillating-plate";
     s.shepard_stress = shepard_stress;
+    s.total_lagrangian = total_lagrangian;
+    s.total_lagrangian = total_lagrangian;
     s.spacing = dx;
     s.gravity = {0, 0, 0};
     s.max_speed = vf * c0;
@@ -464,19 +468,22 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
 }  // namespace
 
 std::vector<CaseResult> plate_cases(CaseSize size) {
-    // The paper's form at both amplitudes, and at V_f = 0.05 the option beyond the paper that
-    // answers the plate's softness (docs/validation.md, "Why free surfaces are soft").
+    // The paper's form at both amplitudes, and at V_f = 0.05 the two options beyond the paper
+    // that answer the plate's softness (docs/validation.md, "Why free surfaces are soft").
     struct Variant {
         double vf;
-        bool shepard_stress;
+        bool shepard_stress, total_lagrangian;
     };
     std::vector<CaseResult> out;
-    for (const Variant v : {Variant{0.05, false}, Variant{0.01, false}, Variant{0.05, true}}) {
-        const PlateResult p = validate_oscillating_plate(size, v.vf, v.shepard_stress);
+    for (const Variant v : {Variant{0.05, false, false}, Variant{0.01, false, false},
+                            Variant{0.05, true, false}, Variant{0.05, false, true}}) {
+        const PlateResult p =
+            validate_oscillating_plate(size, v.vf, v.shepard_stress, v.total_lagrangian);
+        const char* option = v.shepard_stress     ? "with shepard_stress: "
+                             : v.total_lagrangian ? "with total_lagrangian: "
+                                                  : "";
         out.push_back(relative(
-            "plate",
-            fmt::format("{}period at V_f = {} vs thin-plate theory",
-                        v.shepard_stress ? "with shepard_stress: " : "", v.vf),
+            "plate", fmt::format("{}period at V_f = {} vs thin-plate theory", option, v.vf),
             p.period, p.theory_period, v.vf > 0.02 ? 10 : 5,
             fmt::format("period {:.4f} s over {} half periods, theory {:.4f} s (E/(1-nu^2)); tip "
                         "amplitude {:.1f} mm; {} fragment(s); {} particles, {} steps",
@@ -523,6 +530,23 @@ std::vector<CaseResult> rings_cases(CaseSize size) {
                          stronger.left_velocity, stronger.right_velocity,
                          100 * stronger.final_energy_error, 100 * stronger.worst_energy_error,
                          100 * stronger.final_mechanical_error)});
+        // The bonds in total Lagrangian form (beyond the paper): no tensile instability to hold
+        // off, so no artificial stress.
+        const RingsResult total = validate_rubber_rings(size, 0.0, true);
+        out.push_back(
+            {"rings", "with total_lagrangian: pieces after rebound (2 wanted)",
+             std::abs(static_cast<double>(total.fragments) - 2), 0, "pieces",
+             fmt::format("{} fragments, largest {:.2f}, widest empty sector {:.0f} degrees; mean x "
+                         "velocity {:.1f} / {:.1f} m/s; energy change with the heat {:+.1f} % "
+                         "(worst {:.1f} %), without {:+.1f} %; {} steps",
+                         total.fragments, total.largest_fraction, total.open_sector,
+                         total.left_velocity, total.right_velocity, 100 * total.final_energy_error,
+                         100 * total.worst_energy_error, 100 * total.final_mechanical_error,
+                         total.steps)});
+        out.push_back({"rings", "with total_lagrangian: energy change (kinetic + elastic + heat)",
+                       100 * total.worst_energy_error, 2, "%",
+                       fmt::format("final {:+.2f} %; the heat is {:.1f} % of the energy at t = 0",
+                                   100 * total.final_energy_error, 100 * total.heat_fraction)});
         const bool differs = !without.failure.empty() || without.fragments != with.fragments;
         out.push_back({"rings", "artificial stress matters: pieces without it differ",
                        differs ? 0.0 : 1.0, 0, "",

@@ -58,7 +58,8 @@ struct RingsResult {
     double open_sector = 0;
     std::string failure;  // the numerical failure that stopped the run, if any
 };
-RingsResult validate_rubber_rings(CaseSize size, double artificial_stress);
+RingsResult validate_rubber_rings(CaseSize size, double artificial_stress,
+                                  bool total_lagrangian = false);
 // The widest sector (degrees, 5-degree bins) about one body's centroid in the x-y plane that none
 // of its particles lies in: 0 for a closed ring, however flattened; a ring cut and opened has one.
 double open_sector(const Simulation& sim, int body);
@@ -102,7 +103,8 @@ struct PlateResult {
     std::size_t fragments = 0, particles = 0;
     long long steps = 0;
 };
-PlateResult validate_oscillating_plate(CaseSize size, double vf, bool shepard_stress = false);
+PlateResult validate_oscillating_plate(CaseSize size, double vf, bool shepard_stress = false,
+                                       bool total_lagrangian = false);
 
 // The solid cases with their verdicts, by group, and all of them (`bolus validate solid`).
 std::vector<CaseResult> plate_cases(CaseSize size);  // period at V_f 0.05, 0.01; 0.05 Shepard
