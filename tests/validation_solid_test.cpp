@@ -49,6 +49,22 @@ TEST(ValidationSolid, DISABLED_RubberRingsReboundWholeAtArtificialStress06) {
     EXPECT_GT(r.right_velocity, 10);
 }
 
+// With the bonds in total Lagrangian form (solid_numerics.total_lagrangian, beyond the paper)
+// there is no tensile instability: the rings rebound as two closed rings, momentum to
+// round-off, and kinetic + elastic energy + the artificial viscosity's heat within 2 %
+// (0.60 % measured, docs/validation.md).
+TEST(ValidationSolid, RubberRingsReboundWholeInTotalLagrangianForm) {
+    const RingsResult r = validate_rubber_rings(CaseSize::quick, 0.0, true);
+    EXPECT_TRUE(r.failure.empty()) << r.failure;
+    EXPECT_EQ(r.fragments, 2u);
+    EXPECT_NEAR(r.largest_fraction, 0.5, 0.01);
+    EXPECT_EQ(r.open_sector, 0.0);
+    EXPECT_LT(r.momentum_error, 1e-12);
+    EXPECT_LT(r.worst_energy_error, 0.02);
+    EXPECT_LT(r.left_velocity, -10);
+    EXPECT_GT(r.right_velocity, 10);
+}
+
 // Known failure, kept visible: the force falls up to 15 % below sigma_y A0 L0 / L (8 % with
 // solid_numerics.shepard_stress; docs/validation.md, "Why free surfaces are soft").
 TEST(ValidationSolid, DISABLED_PlasticSqueeze) {

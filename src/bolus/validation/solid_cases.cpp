@@ -76,7 +76,8 @@ double mean_z(const Simulation& sim, const std::vector<char>& member) {
 
 }  // namespace
 
-CompressionResult validate_compression(CaseSize size, bool plastic, bool shepard_stress) {
+CompressionResult validate_compression(CaseSize size, bool plastic, bool shepard_stress,
+                                       bool total_lagrangian) {
     const double dx = size == CaseSize::quick ? 0.5e-3 : 0.25e-3;
     const double radius = 6e-3, length = 12e-3;
     // A jelly-bean gel (MODEL.md experiment 2): K 3.15 MPa, G 1.17 MPa, rho 1200, Y 55.2 kPa.
@@ -94,6 +95,7 @@ CompressionResult validate_compression(CaseSize size, bool plastic, bool shepard
     s.name = plastic ? "plastic-compression" : "elastic-compression";
     s.source_file = "validation:" + s.name;
     s.shepard_stress = shepard_stress;
+    s.total_lagrangian = total_lagrangian;
     s.spacing = dx;
     s.gravity = {0, 0, 0};
     s.max_speed = speed;
@@ -296,7 +298,8 @@ SceneConfig pulled_bar_scene(const SolidMaterial& material, double dx, double le
 
 // A brittle bar (the hoop candy's material, MODEL.md experiment 4: K 12.5 MPa, G 5.8 MPa,
 // m 9, C_g 45 m/s) pulled apart by two grips at 0.05 m/s each (strain rate 5 /s).
-BrittleBarResult validate_brittle_bar(CaseSize size, double flaw_density, std::uint64_t seed) {
+BrittleBarResult validate_brittle_bar(CaseSize size, double flaw_density, std::uint64_t seed,
+                                      bool total_lagrangian) {
     const double dx = size == CaseSize::quick ? 0.5e-3 : 0.25e-3;
     const double length = 20e-3, side = 4e-3, grip = 3e-3, speed = 0.05;
     SolidMaterial candy;
@@ -311,6 +314,7 @@ BrittleBarResult validate_brittle_bar(CaseSize size, double flaw_density, std::u
     s.name = "brittle-bar";
     s.source_file = "validation:brittle-bar";
     s.solids[0].seed = seed;
+    s.total_lagrangian = total_lagrangian;
     Simulation sim(s);
     BrittleBarResult r;
     const double area = side * side;
@@ -559,8 +563,8 @@ std::vector<CaseResult> rings_cases(CaseSize size) {
     return out;
 }
 
-CaseResult elastic_squeeze_case(CaseSize size) {
-    const CompressionResult c = validate_compression(size, false);
+CaseResult elastic_squeeze_case(CaseSize size, bool total_lagrangian) {
+    const CompressionResult c = validate_compression(size, false, false, total_lagrangian);
     // The slope over the last two thirds of the loading, once the start-up wave has passed.
     std::vector<double> shortening, travel, force;
     for (std::size_t k = c.samples.size() / 3; k < c.samples.size(); ++k) {
@@ -571,15 +575,18 @@ CaseResult elastic_squeeze_case(CaseSize size) {
     const double gauge = c.length - c.spacing;  // between the end layers' centres
     const double k_ref = c.youngs_modulus * c.area / gauge;
     const double k = slope(shortening, force);
-    return relative("elastic-squeeze", "force / shortening slope vs E A0 / L0", k, k_ref, 5,
+    return relative("elastic-squeeze",
+                    fmt::format("{}force / shortening slope vs E A0 / L0",
+                                total_lagrangian ? "with total_lagrangian: " : ""),
+                    k, k_ref, 5,
                     fmt::format("slope {:.4g} N/m against {:.4g} N/m (shortening between the end "
                                 "layers); against the platen travel {:.4g} N/m (penalty contact "
                                 "in series); {} particles, {} steps",
                                 k, k_ref, slope(travel, force), c.particles, c.steps));
 }
 
-CaseResult plastic_squeeze_case(CaseSize size, bool shepard_stress) {
-    const CompressionResult c = validate_compression(size, true, shepard_stress);
+CaseResult plastic_squeeze_case(CaseSize size, bool shepard_stress, bool total_lagrangian) {
+    const CompressionResult c = validate_compression(size, true, shepard_stress, total_lagrangian);
     double worst = 0, at = 0;
     for (const auto& q : c.samples) {
         const double reduction = q.travel / c.length;
@@ -592,8 +599,9 @@ CaseResult plastic_squeeze_case(CaseSize size, bool shepard_stress) {
         }
     }
     return {"plastic-squeeze",
-            shepard_stress ? "with shepard_stress: force vs sigma_y A0 L0 / L, 3-30 %"
-                           : "force vs sigma_y A0 L0 / L, 3-30 % reduction",
+            shepard_stress     ? "with shepard_stress: force vs sigma_y A0 L0 / L, 3-30 %"
+            : total_lagrangian ? "with total_lagrangian: force vs sigma_y A0 L0 / L, 3-30 %"
+                               : "force vs sigma_y A0 L0 / L, 3-30 % reduction",
             worst,
             5,
             "%",
@@ -642,11 +650,15 @@ std::vector<CaseResult> validate_solids(CaseSize size) {
          {guarded_cases("plate", [&] { return plate_cases(size); }),
           guarded_cases("rubber rings", [&] { return rings_cases(size); }),
           guarded_cases("elastic squeeze",
-                        [&] { return std::vector<CaseResult>{elastic_squeeze_case(size)}; }),
+                        [&] {
+                            return std::vector<CaseResult>{elastic_squeeze_case(size),
+                                                           elastic_squeeze_case(size, true)};
+                        }),
           guarded_cases("plastic squeeze",
                         [&] {
                             return std::vector<CaseResult>{plastic_squeeze_case(size, false),
-                                                           plastic_squeeze_case(size, true)};
+                                                           plastic_squeeze_case(size, true),
+                                                           plastic_squeeze_case(size, false, true)};
                         }),
           guarded_cases("brittle bar", [&] { return brittle_bar_cases(size); })})
         out.insert(out.end(), group.begin(), group.end());

@@ -78,7 +78,8 @@ struct CompressionResult {
     long long steps = 0;
 };
 // `shepard_stress`: with solid_numerics.shepard_stress on (off in the shipped cases' own rows).
-CompressionResult validate_compression(CaseSize size, bool plastic, bool shepard_stress = false);
+CompressionResult validate_compression(CaseSize size, bool plastic, bool shepard_stress = false,
+                                       bool total_lagrangian = false);
 
 // A brittle bar (20 x 4 x 4 mm, the candy's material) pulled apart at a strain rate of 5 /s.
 struct BrittleBarResult {
@@ -88,7 +89,8 @@ struct BrittleBarResult {
     long long steps = 0;
     std::vector<double> crack_x;  // x of the fully damaged particles
 };
-BrittleBarResult validate_brittle_bar(CaseSize size, double flaw_density, std::uint64_t seed);
+BrittleBarResult validate_brittle_bar(CaseSize size, double flaw_density, std::uint64_t seed,
+                                      bool total_lagrangian = false);
 
 // A bar of `material` along x, `length` between two grips of `grip` each (clamped particles),
 // `side` x `side` across, the grips pulled apart at `speed` each; gravity off, a domain of
@@ -109,10 +111,11 @@ PlateResult validate_oscillating_plate(CaseSize size, double vf, bool shepard_st
 // The solid cases with their verdicts, by group, and all of them (`bolus validate solid`).
 std::vector<CaseResult> plate_cases(CaseSize size);  // period at V_f 0.05, 0.01; 0.05 Shepard
 std::vector<CaseResult> rings_cases(CaseSize size);  // pieces, momentum, energy, ablation
-CaseResult elastic_squeeze_case(CaseSize size);      // slope vs E A0 / L0
-CaseResult plastic_squeeze_case(CaseSize size,
-                                bool shepard_stress = false);  // F vs sigma_y A0 L0/L
-std::vector<CaseResult> brittle_bar_cases(CaseSize size);      // load vs k, pieces, same seed
+CaseResult elastic_squeeze_case(CaseSize size,
+                                bool total_lagrangian = false);  // slope vs E A0 / L0
+CaseResult plastic_squeeze_case(CaseSize size, bool shepard_stress = false,
+                                bool total_lagrangian = false);  // F vs sigma_y A0 L0/L
+std::vector<CaseResult> brittle_bar_cases(CaseSize size);        // load vs k, pieces, same seed
 std::vector<CaseResult> validate_solids(CaseSize size);
 
 // All cases of a group ("fluid"); throws InputError for an unknown group.
