@@ -65,6 +65,12 @@ TEST(ValidationSolid, RubberRingsReboundWholeInTotalLagrangianForm) {
     EXPECT_GT(r.right_velocity, 10);
 }
 
+// In total Lagrangian form the squeezed plastic cylinder carries sigma_y A0 L0 / L to within
+// 5 % from 3 to 30 % height reduction (2.8 % measured, docs/validation.md).
+TEST(ValidationSolid, PlasticSqueezeInTotalLagrangianForm) {
+    expect_passes(plastic_squeeze_case(CaseSize::quick, false, true));
+}
+
 // Known failure, kept visible: the force falls up to 15 % below sigma_y A0 L0 / L (8 % with
 // solid_numerics.shepard_stress; docs/validation.md, "Why free surfaces are soft").
 TEST(ValidationSolid, DISABLED_PlasticSqueeze) {

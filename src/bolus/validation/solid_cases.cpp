@@ -523,30 +523,27 @@ std::vector<CaseResult> rings_cases(CaseSize size) {
         // Gray's 0.3 does not hold off the tensile instability here (docs/validation.md, "Bars
         // pulled in tension"). At 0.6 the rings rebound whole, but whether one then parts in two
         // turns on round-off (docs/validation.md). Reported beside, not instead.
-        const RingsResult stronger = validate_rubber_rings(size, 0.6);
-        out.push_back(
-            {"rings", "pieces after rebound, artificial stress 0.6 (2 wanted)",
-             std::abs(static_cast<double>(stronger.fragments) - 2), 0, "pieces",
-             fmt::format("{} fragments, largest {:.2f}, widest empty sector {:.0f} degrees; mean x "
-                         "velocity {:.1f} / {:.1f} m/s; energy change with the heat {:+.1f} % "
-                         "(worst {:.1f} %), without {:+.1f} %",
-                         stronger.fragments, stronger.largest_fraction, stronger.open_sector,
-                         stronger.left_velocity, stronger.right_velocity,
-                         100 * stronger.final_energy_error, 100 * stronger.worst_energy_error,
-                         100 * stronger.final_mechanical_error)});
+        // A variant's pieces, with how whole, how fast and how well it kept its energy.
+        auto pieces = [](std::string quantity, const RingsResult& r) -> CaseResult {
+            return {
+                "rings",
+                std::move(quantity),
+                std::abs(static_cast<double>(r.fragments) - 2),
+                0,
+                "pieces",
+                fmt::format("{} fragments, largest {:.2f}, widest empty sector {:.0f} degrees; "
+                            "mean x velocity {:.1f} / {:.1f} m/s; energy change with the heat "
+                            "{:+.1f} % (worst {:.1f} %), without {:+.1f} %; {} steps",
+                            r.fragments, r.largest_fraction, r.open_sector, r.left_velocity,
+                            r.right_velocity, 100 * r.final_energy_error,
+                            100 * r.worst_energy_error, 100 * r.final_mechanical_error, r.steps)};
+        };
+        out.push_back(pieces("pieces after rebound, artificial stress 0.6 (2 wanted)",
+                             validate_rubber_rings(size, 0.6)));
         // The bonds in total Lagrangian form (beyond the paper): no tensile instability to hold
         // off, so no artificial stress.
         const RingsResult total = validate_rubber_rings(size, 0.0, true);
-        out.push_back(
-            {"rings", "with total_lagrangian: pieces after rebound (2 wanted)",
-             std::abs(static_cast<double>(total.fragments) - 2), 0, "pieces",
-             fmt::format("{} fragments, largest {:.2f}, widest empty sector {:.0f} degrees; mean x "
-                         "velocity {:.1f} / {:.1f} m/s; energy change with the heat {:+.1f} % "
-                         "(worst {:.1f} %), without {:+.1f} %; {} steps",
-                         total.fragments, total.largest_fraction, total.open_sector,
-                         total.left_velocity, total.right_velocity, 100 * total.final_energy_error,
-                         100 * total.worst_energy_error, 100 * total.final_mechanical_error,
-                         total.steps)});
+        out.push_back(pieces("with total_lagrangian: pieces after rebound (2 wanted)", total));
         out.push_back({"rings", "with total_lagrangian: energy change (kinetic + elastic + heat)",
                        100 * total.worst_energy_error, 2, "%",
                        fmt::format("final {:+.2f} %; the heat is {:.1f} % of the energy at t = 0",
