@@ -876,8 +876,11 @@ Table build_scene_schema() {
                              "of t = 0 and a corrected deformation gradient F, so that a stretched "
                              "bond keeps its stiffness (no tensile instability: the artificial "
                              "stress is not used) and the stress divergence is the work-conjugate "
-                             "of F. For elastic and brittle solids; a solid that flows far from "
-                             "its starting shape outgrows its bonds. false: eq. 6 as the paper "
+                             "of F. The options for the paper's bonded pairs (artificial stress, "
+                             "gradient_correction, shepard_stress, xsph) do not act on these "
+                             "bonds. For elastic and brittle solids, and plastic ones that stay "
+                             "near their starting shape: a solid that flows far from it outgrows "
+                             "its bonds. About five times slower. false: eq. 6 as the paper "
                              "prints it."));
     add(solid, s::number("hourglass")
                    .with_default(d.hourglass)
