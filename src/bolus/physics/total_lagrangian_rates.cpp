@@ -53,7 +53,6 @@ void TotalLagrangianRates::evaluate(const TotalLagrangianView& v,
     const std::size_t n = v.position.size();
     std::fill(index_of_.begin(), index_of_.end(), -1);
     for (std::size_t i = 0; i < n; ++i) index_of_[v.id[i]] = static_cast<std::int64_t>(i);
-    inverse_shape_.resize(n);
     deformation_gradient_.resize(n);
     stress_times_k_.resize(n);
     velocity_gradient_.resize(n);
@@ -72,7 +71,6 @@ void TotalLagrangianRates::evaluate(const TotalLagrangianView& v,
         // Pass 1: the shape matrix, F, dF/dt, L and P K of each intact solid particle.
         parallel_for(n, [&](std::size_t i) {
             deformation_gradient_[i] = Mat3::identity();
-            inverse_shape_[i] = Mat3::identity();
             stress_times_k_[i] = Mat3{};
             velocity_gradient_[i] = Mat3{};
             if (!intact(i)) return;
@@ -102,8 +100,7 @@ void TotalLagrangianRates::evaluate(const TotalLagrangianView& v,
                 determinant(Mm) > 1e-3 ? inverse(Mm) : corrected_gradient(Mat3::identity(), M);
             const Mat3 F = A * K;
             const double J = determinant(F);
-            if (!(J > 0)) return;  // inverted: no stress, the state check names it
-            inverse_shape_[i] = K;
+            if (!(J > 0)) return;  // inverted (J <= 0): its bonds carry no stress this time
             for (int r = 0; r < 3; ++r)
                 scale_[i] =
                     std::max(scale_[i], std::abs(K(r, 0)) + std::abs(K(r, 1)) + std::abs(K(r, 2)));

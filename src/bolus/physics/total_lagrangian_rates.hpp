@@ -72,7 +72,7 @@ class TotalLagrangianRates {
     std::vector<std::uint64_t> offsets_;  // by id: the partners of id a are [offsets_[a], [a+1])
     std::vector<std::uint32_t> partner_;  // ids
     std::vector<std::int64_t> index_of_;  // id -> storage index, -1 for a particle removed
-    std::vector<Mat3> inverse_shape_, deformation_gradient_, stress_times_k_;
+    std::vector<Mat3> deformation_gradient_, stress_times_k_;  // F and P K, by index
     std::vector<Vec3> acceleration_;
     std::vector<Mat3> velocity_gradient_;
     std::vector<double> heat_, scale_;
