@@ -695,21 +695,21 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         out.density_rate[i] = d;
         if constexpr (Solids) {
             const std::int32_t mat = sv.material[i];
-            if (mat >= 0 && total_lagrangian) {
-                // The bonds' share: their force, and L for eq. 10 and the density rate
-                // (d rho / dt = -rho tr L, the rate of rho0 / det F).
-                const Mat3& g = sv.bond_velocity_gradient[i];
-                out.acceleration[i] += sv.bond_acceleration[i];
-                out.density_rate[i] -= p.density[i] * (g(0, 0) + g(1, 1) + g(2, 2));
-                out.stress_rate[i] = to_mat3(jaumann_stress_rate(
-                    symmetric_part(sv.deviatoric_stress[i]), g, sv.materials[mat].shear_modulus));
-            } else if (mat >= 0) {
+            if (mat >= 0) {
                 Mat3 g{};
-                for (int t = 0; t < threads; ++t) g += sums[t].velocity_gradient[i];
-                if (correct_gradient) {
-                    SymTensor3 M{};
-                    for (int t = 0; t < threads; ++t) M += sums[t].gradient_moment[i];
-                    g = corrected_gradient(g, M);
+                if (total_lagrangian) {
+                    // The bonds' share: their force, and L for eq. 10 and the density rate
+                    // (d rho / dt = -rho tr L, the rate of rho0 / det F).
+                    g = sv.bond_velocity_gradient[i];
+                    out.acceleration[i] += sv.bond_acceleration[i];
+                    out.density_rate[i] -= p.density[i] * (g(0, 0) + g(1, 1) + g(2, 2));
+                } else {
+                    for (int t = 0; t < threads; ++t) g += sums[t].velocity_gradient[i];
+                    if (correct_gradient) {
+                        SymTensor3 M{};
+                        for (int t = 0; t < threads; ++t) M += sums[t].gradient_moment[i];
+                        g = corrected_gradient(g, M);
+                    }
                 }
                 out.stress_rate[i] = to_mat3(jaumann_stress_rate(
                     symmetric_part(sv.deviatoric_stress[i]), g, sv.materials[mat].shear_modulus));
