@@ -1,8 +1,9 @@
 // Total Lagrangian solids (physics/solid/total_lagrangian.hpp, physics/total_lagrangian_rates.hpp):
 // the corrected deformation gradient is exact for any affine motion on every particle, corners
 // included; the bond forces conserve momentum and vanish for a rigid motion of a stress-free
-// body; the hourglass force vanishes for an affine motion and pulls a displaced particle back;
-// and a run with the option keeps a stretched bar whole where the paper's form tears it.
+// body, and hold a uniform uniaxial stress in equilibrium; the hourglass force vanishes for an
+// affine motion and pulls a displaced particle back; and a run with the option keeps a stretched
+// bar whole where the paper's form tears it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -80,7 +81,7 @@ TEST(TotalLagrangian, DeformationAndVelocityGradientsAreExactForAnAffineMotion) 
         b.v[a] = G * b.x[a];
     }
     TotalLagrangianRates tl;
-    tl.build_bonds(b.view(), 2 * b.h, PeriodicBox{});
+    tl.build_bonds(b.view(), {KernelKind::cubic_spline, b.h, {}, 0.1, PeriodicBox{}});
     EXPECT_GT(tl.bond_count(), 20u * b.X.size() / 2);
     tl.evaluate(b.view(), {KernelKind::cubic_spline, b.h, {}, 0.1, PeriodicBox{}});
     double worst_F = 0, worst_L = 0;
@@ -105,7 +106,7 @@ TEST(TotalLagrangian, BondForcesConserveMomentumAndARigidMotionOfAStressFreeBody
         b.v[a] = Vec3{0.1, 0.2, 0.3};
     }
     TotalLagrangianRates tl;
-    tl.build_bonds(b.view(), 2 * b.h, PeriodicBox{});
+    tl.build_bonds(b.view(), {KernelKind::cubic_spline, b.h, {}, 0.1, PeriodicBox{}});
     tl.evaluate(b.view(), {KernelKind::cubic_spline, b.h, {}, 0.1, PeriodicBox{}});
     for (const Vec3& acc : tl.acceleration()) EXPECT_LT(norm(acc), 1e-3);  // E / (rho dx) = 3e6
     // Random stresses and velocities: the pair forces still cancel.
@@ -127,6 +128,42 @@ TEST(TotalLagrangian, BondForcesConserveMomentumAndARigidMotionOfAStressFreeBody
     }
     EXPECT_LT(norm(total), 1e-12 * norm(scale));
     EXPECT_GT(tl.heating(), 0);  // approaching bonds lose energy to the artificial viscosity
+}
+
+// A block in uniform uniaxial stress (sigma_zz only, the strain of it): the bond forces vanish
+// inside, leave the side faces free of traction, and on each end face add up to sigma_zz times
+// the face's area. That load is not all on the end layer: the first four layers take 1.40,
+// -0.31, -0.09 and -0.005 of it (a penalty wall, which pushes the end layer alone, therefore
+// strains the first gap less than the rest: docs/validation.md).
+TEST(TotalLagrangian, UniformUniaxialStressIsInEquilibriumInsideAndFreeOnTheSides) {
+    const int n = 10;
+    Block b(n);
+    const double e = 1e-4, nu = 0.3, szz = -1e3;
+    for (std::size_t a = 0; a < b.X.size(); ++a)
+        b.x[a] = Vec3{b.X[a].x * (1 + nu * e), b.X[a].y * (1 + nu * e), b.X[a].z * (1 - e)};
+    Mat3 S{};  // the deviator of diag(0, 0, szz), with p = -szz / 3
+    S(0, 0) = S(1, 1) = -szz / 3;
+    S(2, 2) = 2 * szz / 3;
+    b.S.assign(b.X.size(), S);
+    b.p.assign(b.X.size(), -szz / 3);
+    const TotalLagrangianSettings settings{KernelKind::cubic_spline, b.h, {}, 0.1, PeriodicBox{}};
+    TotalLagrangianRates tl;
+    tl.build_bonds(b.view(), settings);
+    tl.evaluate(b.view(), settings);
+    const double face = std::abs(szz) * b.dx * b.dx;  // the traction on one particle's face
+    double worst_side = 0, worst_inside = 0, bottom = 0;
+    for (std::size_t a = 0; a < b.X.size(); ++a) {
+        const Vec3 f = b.m[a] * tl.acceleration()[a];
+        const int k = static_cast<int>(b.X[a].z / b.dx);
+        worst_side = std::max({worst_side, std::abs(f.x), std::abs(f.y)});
+        if (k >= 4 && k < n - 4) worst_inside = std::max(worst_inside, norm(f));
+        if (k < 4) bottom += f.z;
+    }
+    EXPECT_LT(worst_side, 1e-9 * face);
+    EXPECT_LT(worst_inside, 1e-9 * face);
+    // sigma_zz on the face's area now, (1 + nu e)^2 n^2 dx^2.
+    const double area = n * n * b.dx * b.dx * (1 + nu * e) * (1 + nu * e);
+    EXPECT_NEAR(bottom / (szz * area), 1.0, 1e-9);
 }
 
 TEST(TotalLagrangian, HourglassForceVanishesForAnAffineMotionAndPullsAStretchedBondBack) {

@@ -16,6 +16,20 @@ void parallel_for(std::size_t n, Body&& body) {
     for (long long i = 0; i < count; ++i) body(static_cast<std::size_t>(i));
 }
 
+// parallel_for with the thread's number, body(i, thread), for sums a thread keeps apart: the
+// same particles go to the same thread every call (static schedule), so such sums, added in
+// thread order, are the same from one run to the next at the same thread count.
+template <class Body>
+void parallel_for_each_thread(std::size_t n, Body&& body) {
+    const long long count = static_cast<long long>(n);
+#pragma omp parallel
+    {
+        const int thread = omp_get_thread_num();
+#pragma omp for schedule(static)
+        for (long long i = 0; i < count; ++i) body(static_cast<std::size_t>(i), thread);
+    }
+}
+
 // Sums value(i) over i in [0, n) in parallel.
 template <class Value>
 double parallel_sum(std::size_t n, Value&& value) {

@@ -425,7 +425,8 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         // would be reloaded after every store to another particle's sums).
         const K kern = kernel;
         const double cutoff2 = support2;
-        PairBlock blk;  // the kernel terms of a block of a particle's pairs
+        PairBlock blk;                        // the kernel terms of a block of a particle's pairs
+        std::vector<std::uint32_t> unbonded;  // a particle's listed pairs that are not bonds
         alignas(64) double wall_viscous[PairBlock::size];  // wall_viscous_terms of a block
         const Vec3* const wall_x = w.position.data();
         const Vec3* const wall_v = w.velocity.data();
@@ -472,7 +473,16 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                                                          fluid_av, a_i, drho_i, sum);
             } else {
                 // The kernel terms of a block of pairs first (vectorised), then the pairs.
-                const std::span<const std::uint32_t> list = pairs.of(i);
+                std::span<const std::uint32_t> list = pairs.of(i);
+                if constexpr (Solids)
+                    if (total_lagrangian) {
+                        // Bonds in total Lagrangian form are summed apart (SolidView): only the
+                        // other pairs are left to this pass.
+                        unbonded.clear();
+                        for (const std::uint32_t j : list)
+                            if (!bonded(ti, solid[j])) unbonded.push_back(j);
+                        list = unbonded;
+                    }
                 for (std::size_t start = 0; start < list.size(); start += PairBlock::size) {
                     const std::size_t len = std::min(PairBlock::size, list.size() - start);
                     kernel_terms<Periodic>(
@@ -495,8 +505,6 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                         // Without solids, ti (unused) stands in and `solid` is not read.
                         const RateWorkspace::SolidState& tj = Solids ? solid[j] : ti;
                         if constexpr (Solids) {
-                            // Bonds in total Lagrangian form are summed apart (SolidView).
-                            if (total_lagrangian && bonded(ti, tj)) continue;
                             // Two solid particles that are not bonded (two bodies, or a broken
                             // bond) and move apart: the opening gap relieves compression but puts
                             // neither in tension, as the faces of a crack or two separating bodies.

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "bolus/core/parallel.hpp"
+#include "bolus/kernels/kernel.hpp"
 #include "bolus/physics/solid/damage.hpp"
 #include "bolus/physics/solid/elastic.hpp"
 #include "bolus/physics/solid/gradient_correction.hpp"
@@ -11,8 +12,10 @@
 
 namespace bolus {
 
-void TotalLagrangianRates::build_bonds(const TotalLagrangianView& v, double support,
-                                       const PeriodicBox& box) {
+void TotalLagrangianRates::build_bonds(const TotalLagrangianView& v,
+                                       const TotalLagrangianSettings& s) {
+    const double support = 2 * s.h;  // both kernels
+    const PeriodicBox& box = s.box;
     std::int64_t max_id = -1;
     for (const std::int32_t a : v.id) max_id = std::max<std::int64_t>(max_id, a);
     const auto ids = static_cast<std::size_t>(max_id + 1);
@@ -46,6 +49,39 @@ void TotalLagrangianRates::build_bonds(const TotalLagrangianView& v, double supp
     for (std::size_t k = 0; k < order.size(); ++k)
         std::copy(partners[k].begin(), partners[k].end(),
                   partner_.begin() + static_cast<std::ptrdiff_t>(offsets_[v.id[order[k]]]));
+
+    upper_.resize(ids);
+    for (std::size_t a = 0; a < ids; ++a)
+        upper_[a] = static_cast<std::uint64_t>(
+            std::upper_bound(partner_.begin() + static_cast<std::ptrdiff_t>(offsets_[a]),
+                             partner_.begin() + static_cast<std::ptrdiff_t>(offsets_[a + 1]),
+                             static_cast<std::uint32_t>(a)) -
+            partner_.begin());
+
+    // What the reference configuration fixes for good: each bond's kernel gradient factor and
+    // its hourglass constant alpha / 2 V0_a V0_b W0 / |X_ab|^2.
+    partner_index_.assign(partner_.size(), 0);
+    bond_gradient_.assign(partner_.size(), 0);
+    bond_hourglass_.assign(partner_.size(), 0);
+    visit_kernel(s.kernel, s.h, [&](const auto kernel) {
+        parallel_for(order.size(), [&](std::size_t k) {
+            const std::size_t i = order[k];
+            const double V_i = v.mass[i] / v.rest_density[i];
+            for (std::uint64_t b = offsets_[v.id[i]]; b < offsets_[v.id[i] + 1]; ++b) {
+                const auto j = static_cast<std::size_t>(index_of_[partner_[b]]);
+                const Vec3 R =
+                    box.any() ? box.separation(v.reference_position[i], v.reference_position[j])
+                              : v.reference_position[i] - v.reference_position[j];
+                const double r0 = norm(R), V_j = v.mass[j] / v.rest_density[j];
+                bond_gradient_[b] = kernel.gradient_factor(r0);
+                bond_hourglass_[b] = 0.5 * s.hourglass * V_i * V_j * kernel.value(r0) / norm2(R);
+            }
+        });
+    });
+    // The inverse shape matrices are computed at the first evaluation.
+    inverse_shape_.assign(ids, Mat3::identity());
+    shape_bonds_.assign(ids, unknown_bonds);
+    row_sum_.assign(ids, 1.0);
 }
 
 void TotalLagrangianRates::evaluate(const TotalLagrangianView& v,
@@ -57,100 +93,140 @@ void TotalLagrangianRates::evaluate(const TotalLagrangianView& v,
     stress_times_k_.resize(n);
     velocity_gradient_.resize(n);
     acceleration_.resize(n);
-    heat_.resize(n);
     scale_.assign(n, 1.0);
+    intact_.resize(n);
+    volume_.resize(n);
+    parallel_for(n, [&](std::size_t i) {
+        intact_[i] = v.material[i] >= 0 && v.damage[i] < 1;
+        volume_[i] = v.mass[i] / v.rest_density[i];
+    });
     const PeriodicBox& box = s.box;
     const bool periodic = box.any();
     auto separation = [&](const Vec3& a, const Vec3& b) {
         return periodic ? box.separation(a, b) : a - b;
     };
-    auto intact = [&](std::size_t i) { return v.material[i] >= 0 && v.damage[i] < 1; };
     const double eta2 = 0.01 * s.h * s.h;
+    // A partner's storage index, or `absent` where it was removed or is broken.
+    constexpr std::uint32_t absent = UINT32_MAX;
 
-    visit_kernel(s.kernel, s.h, [&](const auto kernel) {
-        // Pass 1: the shape matrix, F, dF/dt, L and P K of each intact solid particle.
-        parallel_for(n, [&](std::size_t i) {
-            deformation_gradient_[i] = Mat3::identity();
-            stress_times_k_[i] = Mat3{};
-            velocity_gradient_[i] = Mat3{};
-            if (!intact(i)) return;
-            const std::int32_t a = v.id[i];
-            SymTensor3 M{};
-            Mat3 A{}, B{};
-            bool any = false;
-            for (std::uint64_t k = offsets_[a]; k < offsets_[a + 1]; ++k) {
-                const std::int64_t jj = index_of_[partner_[k]];
-                if (jj < 0 || !intact(static_cast<std::size_t>(jj))) continue;
-                const auto j = static_cast<std::size_t>(jj);
-                const Vec3 R = separation(v.reference_position[i], v.reference_position[j]);
-                const double w =
-                    -v.mass[j] / v.rest_density[j] * kernel.gradient_factor(norm(R));  // >= 0
-                M += w *
-                     SymTensor3{R.x * R.x, R.y * R.y, R.z * R.z, R.x * R.y, R.x * R.z, R.y * R.z};
-                A += w * outer(separation(v.position[i], v.position[j]), R);
-                B += w * outer(v.velocity[i] - v.velocity[j], R);
-                any = true;
-            }
-            if (!any) return;  // a particle with no intact bond carries no stress in them
+    // Pass 1: F, dF/dt, L and P K of each intact solid particle. The inverse shape matrix K
+    // depends on the reference positions and on which partners are intact, so it is kept
+    // (by id) until one of them breaks.
+    parallel_for(n, [&](std::size_t i) {
+        deformation_gradient_[i] = Mat3::identity();
+        stress_times_k_[i] = Mat3{};
+        velocity_gradient_[i] = Mat3{};
+        const std::int32_t a = v.id[i];
+        const std::uint64_t first = offsets_[a], last = offsets_[a + 1];
+        std::uint32_t bonds = 0;
+        for (std::uint64_t k = first; k < last; ++k) {
+            const std::int64_t jj = index_of_[partner_[k]];
+            const bool present = jj >= 0 && intact_[static_cast<std::size_t>(jj)];
+            partner_index_[k] = present ? static_cast<std::uint32_t>(jj) : absent;
+            bonds += present;
+        }
+        if (!intact_[i] || bonds == 0) return;  // no intact bond: no stress in them
+        Mat3 A{}, B{};
+        for (std::uint64_t k = first; k < last; ++k) {
+            const std::uint32_t j = partner_index_[k];
+            if (j == absent) continue;
+            const Vec3 R = separation(v.reference_position[i], v.reference_position[j]);
+            const double w = -volume_[j] * bond_gradient_[k];  // >= 0
+            A += w * outer(separation(v.position[i], v.position[j]), R);
+            B += w * outer(v.velocity[i] - v.velocity[j], R);
+        }
+        if (shape_bonds_[a] != bonds) {
             // K = M^-1, exactly where M is well conditioned (its determinant is about 0.1 at a
             // lattice corner); near-singular neighbourhoods get the floored inverse of
             // gradient_correction.hpp.
+            SymTensor3 M{};
+            for (std::uint64_t k = first; k < last; ++k) {
+                const std::uint32_t j = partner_index_[k];
+                if (j == absent) continue;
+                const Vec3 R = separation(v.reference_position[i], v.reference_position[j]);
+                M += (-volume_[j] * bond_gradient_[k]) *
+                     SymTensor3{R.x * R.x, R.y * R.y, R.z * R.z, R.x * R.y, R.x * R.z, R.y * R.z};
+            }
             const Mat3 Mm = to_mat3(M);
             const Mat3 K =
                 determinant(Mm) > 1e-3 ? inverse(Mm) : corrected_gradient(Mat3::identity(), M);
-            const Mat3 F = A * K;
-            const double J = determinant(F);
-            if (!(J > 0)) return;  // inverted (J <= 0): its bonds carry no stress this time
+            double row_sum = 1;
             for (int r = 0; r < 3; ++r)
-                scale_[i] =
-                    std::max(scale_[i], std::abs(K(r, 0)) + std::abs(K(r, 1)) + std::abs(K(r, 2)));
-            deformation_gradient_[i] = F;
-            velocity_gradient_[i] = (B * K) * inverse(F);
-            const SymTensor3 sigma = damaged_stress(
-                total_stress(v.pressure[i], symmetric_part(v.deviatoric_stress[i])), v.damage[i]);
-            stress_times_k_[i] = first_piola_kirchhoff(sigma, F) * K;
-        });
-        // Pass 2: the forces of the bonds, the hourglass control and the artificial viscosity.
-        parallel_for(n, [&](std::size_t i) {
-            acceleration_[i] = Vec3{};
-            heat_[i] = 0;
-            if (!intact(i)) return;
-            const std::int32_t a = v.id[i];
-            const TotalLagrangianView::Material& mi = v.materials[v.material[i]];
-            const double m_i = v.mass[i], V_i = m_i / v.rest_density[i];
-            Vec3 f{};
-            double heat = 0;
-            for (std::uint64_t k = offsets_[a]; k < offsets_[a + 1]; ++k) {
-                const std::int64_t jj = index_of_[partner_[k]];
-                if (jj < 0 || !intact(static_cast<std::size_t>(jj))) continue;
-                const auto j = static_cast<std::size_t>(jj);
-                const TotalLagrangianView::Material& mj = v.materials[v.material[j]];
-                const double m_j = v.mass[j], V_j = m_j / v.rest_density[j];
-                const Vec3 R = separation(v.reference_position[i], v.reference_position[j]);
-                const double r0 = norm(R);
-                const double F0 = kernel.gradient_factor(r0);
-                f += (V_i * V_j * F0) * ((stress_times_k_[i] + stress_times_k_[j]) * R);
-                const Vec3 x_ij = separation(v.position[i], v.position[j]);
-                if (s.hourglass > 0)
-                    f += hourglass_force(deformation_gradient_[i], deformation_gradient_[j], R,
-                                         x_ij, V_i, V_j, mi.youngs_modulus, mj.youngs_modulus,
-                                         kernel.value(r0), s.hourglass);
-                const Vec3 v_ij = v.velocity[i] - v.velocity[j];
-                const double v_dot_r = dot(v_ij, x_ij);
-                if (v_dot_r < 0) {
-                    const double pi = monaghan_viscosity(
-                        v_dot_r, norm2(x_ij), eta2, s.h, 0.5 * (mi.sound_speed + mj.sound_speed),
-                        0.5 * (v.density[i] + v.density[j]), s.artificial_viscosity);
-                    f -= (m_i * m_j * pi * F0) * x_ij;
-                    heat += 0.5 * m_i * m_j * pi * F0 * v_dot_r;  // each bond is visited twice
-                }
+                row_sum =
+                    std::max(row_sum, std::abs(K(r, 0)) + std::abs(K(r, 1)) + std::abs(K(r, 2)));
+            inverse_shape_[a] = K;
+            row_sum_[a] = row_sum;
+            shape_bonds_[a] = bonds;
+        }
+        const Mat3& K = inverse_shape_[a];
+        const Mat3 F = A * K;
+        const double J = determinant(F);
+        if (!(J > 0)) return;  // inverted (J <= 0): its bonds carry no stress this time
+        scale_[i] = row_sum_[a];
+        deformation_gradient_[i] = F;
+        velocity_gradient_[i] = (B * K) * inverse(F);
+        const SymTensor3 sigma = damaged_stress(
+            total_stress(v.pressure[i], symmetric_part(v.deviatoric_stress[i])), v.damage[i]);
+        stress_times_k_[i] = first_piola_kirchhoff(sigma, F) * K;
+    });
+    // Pass 2: the forces of the bonds, the hourglass control and the artificial viscosity, each
+    // bond once (from the particle of lower id, whose list holds the higher ids from upper_ on):
+    // the force on a is minus that on b, and each thread adds minus it to b in its own buffer.
+    const int threads = thread_count();
+    bond_force_.resize(static_cast<std::size_t>(threads));
+    thread_heat_.assign(static_cast<std::size_t>(threads), 0.0);
+    for (std::vector<Vec3>& buffer : bond_force_) buffer.assign(n, Vec3{});
+    parallel_for_each_thread(n, [&](std::size_t i, int thread) {
+        if (!intact_[i]) return;
+        std::vector<Vec3>& force = bond_force_[static_cast<std::size_t>(thread)];
+        const std::int32_t a = v.id[i];
+        const TotalLagrangianView::Material& mi = v.materials[v.material[i]];
+        const double m_i = v.mass[i], V_i = volume_[i];
+        const Mat3 SK_i = stress_times_k_[i], F_i = deformation_gradient_[i];
+        const Vec3 X_i = v.reference_position[i], x_i = v.position[i], v_i = v.velocity[i];
+        Vec3 f_i{};
+        double heat = 0;
+        for (std::uint64_t k = upper_[a]; k < offsets_[a + 1]; ++k) {
+            const std::uint32_t j = partner_index_[k];
+            if (j == absent) continue;
+            const TotalLagrangianView::Material& mj = v.materials[v.material[j]];
+            const double m_j = v.mass[j];
+            const Vec3 R = separation(X_i, v.reference_position[j]);
+            const double F0 = bond_gradient_[k];
+            Vec3 f = (V_i * volume_[j] * F0) * ((SK_i + stress_times_k_[j]) * R);
+            const Vec3 x_ij = separation(x_i, v.position[j]);
+            const double r2 = norm2(x_ij);
+            if (s.hourglass > 0 && r2 > 0) {
+                // Ganzenmueller's control (total_lagrangian.hpp), its constant kept per bond.
+                const Vec3 unit = x_ij / std::sqrt(r2);
+                const double delta_i = dot(F_i * R - x_ij, unit);
+                const double delta_j = dot(deformation_gradient_[j] * R - x_ij, unit);
+                f += (bond_hourglass_[k] *
+                      (mi.youngs_modulus * delta_i + mj.youngs_modulus * delta_j)) *
+                     unit;
             }
-            acceleration_[i] = f / m_i;
-            heat_[i] = heat;
-        });
+            const Vec3 v_ij = v_i - v.velocity[j];
+            const double v_dot_r = dot(v_ij, x_ij);
+            if (v_dot_r < 0) {
+                const double pi = monaghan_viscosity(
+                    v_dot_r, r2, eta2, s.h, 0.5 * (mi.sound_speed + mj.sound_speed),
+                    0.5 * (v.density[i] + v.density[j]), s.artificial_viscosity);
+                f -= (m_i * m_j * pi * F0) * x_ij;
+                heat += m_i * m_j * pi * F0 * v_dot_r;
+            }
+            f_i += f;
+            force[j] -= f;
+        }
+        force[i] += f_i;
+        thread_heat_[static_cast<std::size_t>(thread)] += heat;
+    });
+    parallel_for(n, [&](std::size_t i) {
+        Vec3 f{};
+        for (const std::vector<Vec3>& buffer : bond_force_) f += buffer[i];
+        acceleration_[i] = intact_[i] ? f / v.mass[i] : Vec3{};
     });
     heating_ = 0;
-    for (const double q : heat_) heating_ += q;
+    for (const double q : thread_heat_) heating_ += q;
     stiffness_scale_ = 1;
     for (const double k : scale_) stiffness_scale_ = std::max(stiffness_scale_, k);
 }

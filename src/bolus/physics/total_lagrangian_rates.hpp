@@ -9,7 +9,9 @@
 //
 // The bonds are listed by particle id, so they survive the spatial sort, and each particle's
 // list is in id order: the sums are the same for any storage order and the same thread count
-// (a checkpointed run resumes bitwise). Both passes gather (full lists, no scatter).
+// (a checkpointed run resumes bitwise at the same thread count). The first pass gathers over
+// each particle's bonds; the second takes each bond once and adds minus its force to the
+// partner in a buffer per thread.
 #pragma once
 
 #include <cstdint>
@@ -47,8 +49,9 @@ struct TotalLagrangianSettings {
 class TotalLagrangianRates {
   public:
     // The bonds of the reference configuration (view.reference_position): every pair of solid
-    // particles of one body closer than `support` (minimum image along periodic axes).
-    void build_bonds(const TotalLagrangianView& view, double support, const PeriodicBox& box);
+    // particles of one body closer than the kernel's support (minimum image along periodic
+    // axes), with what the reference configuration fixes of each (its kernel terms).
+    void build_bonds(const TotalLagrangianView& view, const TotalLagrangianSettings& settings);
 
     // The bonded pairs' accelerations (eq. above, with the hourglass control and Monaghan's
     // viscosity between approaching partners) and the velocity gradients L = dF/dt F^-1, by
@@ -69,13 +72,28 @@ class TotalLagrangianRates {
     bool built() const { return !offsets_.empty(); }
 
   private:
+    static constexpr std::uint32_t unknown_bonds = UINT32_MAX;
     std::vector<std::uint64_t> offsets_;  // by id: the partners of id a are [offsets_[a], [a+1])
     std::vector<std::uint32_t> partner_;  // ids
+    std::vector<std::uint64_t> upper_;    // by id: the first of a's partners with a higher id
+    // Per bond: the partner's storage index this evaluation (UINT32_MAX: removed or broken), the
+    // kernel's gradient factor at |X_ab| and the hourglass constant alpha/2 V0_a V0_b W0 /
+    // |X_ab|^2.
+    std::vector<std::uint32_t> partner_index_;
+    std::vector<double> bond_gradient_, bond_hourglass_;
+    // By id: K = M^-1 over the intact bonds, their number when it was computed, its row sum.
+    std::vector<Mat3> inverse_shape_;
+    std::vector<std::uint32_t> shape_bonds_;
+    std::vector<double> row_sum_;
     std::vector<std::int64_t> index_of_;  // id -> storage index, -1 for a particle removed
+    std::vector<char> intact_;            // by index: a solid particle with D < 1
+    std::vector<double> volume_;          // by index: m / rho0
     std::vector<Mat3> deformation_gradient_, stress_times_k_;  // F and P K, by index
     std::vector<Vec3> acceleration_;
     std::vector<Mat3> velocity_gradient_;
-    std::vector<double> heat_, scale_;
+    std::vector<double> scale_;
+    std::vector<std::vector<Vec3>> bond_force_;  // per thread: the bonds' forces, by index
+    std::vector<double> thread_heat_;            // per thread
     double heating_ = 0, stiffness_scale_ = 1;
 };
 

@@ -177,7 +177,7 @@ Simulation::Simulation(SceneConfig scene) : scene_(expand_mouth(std::move(scene)
         total_lagrangian_.build_bonds(
             total_lagrangian_view(x, store_[f_.velocity], store_[f_.density], store_[f_.pressure],
                                   store_[f_.deviatoric_stress]),
-            support_, box_);
+            total_lagrangian_settings_);
     }
 
     // The first evaluation, at t = 0, gives the rates the first prediction uses.
@@ -1007,7 +1007,7 @@ void Simulation::restore(const nlohmann::json& state) {
         total_lagrangian_.build_bonds(
             total_lagrangian_view(store_[f_.position], store_[f_.velocity], store_[f_.density],
                                   store_[f_.pressure], store_[f_.deviatoric_stress]),
-            support_, box_);
+            total_lagrangian_settings_);
 }
 
 TotalLagrangianView Simulation::total_lagrangian_view(std::span<const Vec3> x,
