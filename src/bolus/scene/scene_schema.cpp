@@ -880,8 +880,10 @@ Table build_scene_schema() {
                              "gradient_correction, shepard_stress, xsph) do not act on these "
                              "bonds. For elastic and brittle solids, and plastic ones that stay "
                              "near their starting shape: a solid that flows far from it outgrows "
-                             "its bonds. About five times slower. false: eq. 6 as the paper "
-                             "prints it."));
+                             "its bonds, and a body does not touch itself (two of its particles "
+                             "that were not bonded at t = 0 pass through each other). Two to "
+                             "three times the wall time (twice the steps, for the lattice's "
+                             "corners). false: eq. 6 as the paper prints it."));
     add(solid, s::number("hourglass")
                    .with_default(d.hourglass)
                    .with_unit("1")
