@@ -1,9 +1,9 @@
 // Total Lagrangian solids (physics/solid/total_lagrangian.hpp, physics/total_lagrangian_rates.hpp):
 // the corrected deformation gradient is exact for any affine motion on every particle, corners
 // included; the bond forces conserve momentum and vanish for a rigid motion of a stress-free
-// body, and hold a uniform uniaxial stress in equilibrium; the hourglass force vanishes for an
-// affine motion and pulls a displaced particle back; and a run with the option keeps a stretched
-// bar whole where the paper's form tears it.
+// body, and hold a uniform uniaxial stress and a pure bending stress in equilibrium; the hourglass
+// force vanishes for an affine motion and pulls a displaced particle back; and a run with the
+// option keeps a stretched bar whole where the paper's form tears it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -164,6 +164,39 @@ TEST(TotalLagrangian, UniformUniaxialStressIsInEquilibriumInsideAndFreeOnTheSide
     // sigma_zz on the face's area now, (1 + nu e)^2 n^2 dx^2.
     const double area = n * n * b.dx * b.dx * (1 + nu * e) * (1 + nu * e);
     EXPECT_NEAR(bottom / (szz * area), 1.0, 1e-9);
+}
+
+// Pure bending at rest, sigma_xx linear through the depth: the bond forces vanish everywhere but
+// within four layers of the two faces that carry the moment, the free faces included (a linear
+// stress is divided exactly, on the surface too).
+TEST(TotalLagrangian, APureBendingStressIsInEquilibriumAwayFromItsEnds) {
+    const int n = 10;
+    Block b(n);
+    const double yc = 0.5 * n * b.dx, gradient = 1e6;  // Pa / m
+    for (std::size_t a = 0; a < b.X.size(); ++a) {
+        const double sxx = gradient * (b.X[a].y - yc);
+        b.p[a] = -sxx / 3;
+        Mat3 S{};
+        S(0, 0) = 2 * sxx / 3;
+        S(1, 1) = S(2, 2) = -sxx / 3;
+        b.S[a] = S;
+    }
+    const TotalLagrangianSettings settings{KernelKind::cubic_spline, b.h, {}, 0.1, PeriodicBox{}};
+    TotalLagrangianRates tl;
+    tl.build_bonds(b.view(), settings);
+    tl.evaluate(b.view(), settings);
+    const double scale = gradient * b.dx * b.dx * b.dx;  // the stress gradient times a volume
+    double worst = 0, at_ends = 0;
+    for (std::size_t a = 0; a < b.X.size(); ++a) {
+        const double f = norm(b.m[a] * tl.acceleration()[a]);
+        const int i = static_cast<int>(b.X[a].x / b.dx);
+        if (i >= 4 && i < n - 4)
+            worst = std::max(worst, f);
+        else
+            at_ends = std::max(at_ends, f);
+    }
+    EXPECT_LT(worst, 1e-9 * scale);
+    EXPECT_GT(at_ends, 1.0 * scale);  // the moment's load on the end faces
 }
 
 TEST(TotalLagrangian, HourglassForceVanishesForAnAffineMotionAndPullsAStretchedBondBack) {
