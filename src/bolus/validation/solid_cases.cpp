@@ -121,17 +121,24 @@ CompressionResult validate_compression(CaseSize size, bool plastic, bool shepard
     const auto x0 = sim.particles()[sim.fields().position];
     const auto id0 = sim.particles()[sim.fields().id];
     std::vector<char> bottom(x0.size(), 0), top(x0.size(), 0);
+    // And the layers a quarter of the length in from each end: a gauge clear of the platens.
+    std::vector<char> inner_bottom(x0.size(), 0), inner_top(x0.size(), 0);
+    const double z_quarter = (std::floor(0.25 * length / dx) + 0.5) * dx;  // a layer's centre
     for (std::size_t i = 0; i < x0.size(); ++i) {
         bottom[id0[i]] = x0[i].z < dx;
         top[id0[i]] = x0[i].z > length - dx;
+        inner_bottom[id0[i]] = std::abs(x0[i].z - z_quarter) < 0.25 * dx;
+        inner_top[id0[i]] = std::abs(x0[i].z - (length - z_quarter)) < 0.25 * dx;
     }
     const double gauge0 = mean_z(sim, top) - mean_z(sim, bottom);
+    const double inner_gauge0 = mean_z(sim, inner_top) - mean_z(sim, inner_bottom);
     CompressionResult r;
     r.spacing = dx;
     r.yield_stress = gel.yield_stress;
     r.youngs_modulus = E;
     r.area = A0;
     r.length = length;
+    r.inner_gauge = inner_gauge0;
     // Samples of (platen travel, extensometer shortening, force on the ram).
     const double t_end = final_strain * length / speed;
     const int samples = plastic ? 64 : 30;
@@ -140,6 +147,7 @@ CompressionResult validate_compression(CaseSize size, bool plastic, bool shepard
         CompressionResult::Sample q;
         q.travel = speed * sim.time();
         q.shortening = gauge0 - (mean_z(sim, top) - mean_z(sim, bottom));
+        q.inner_shortening = inner_gauge0 - (mean_z(sim, inner_top) - mean_z(sim, inner_bottom));
         q.force = sim.wall_force()[1].z;
         r.samples.push_back(q);
     }
@@ -563,23 +571,27 @@ std::vector<CaseResult> rings_cases(CaseSize size) {
 CaseResult elastic_squeeze_case(CaseSize size, bool total_lagrangian) {
     const CompressionResult c = validate_compression(size, false, false, total_lagrangian);
     // The slope over the last two thirds of the loading, once the start-up wave has passed.
-    std::vector<double> shortening, travel, force;
+    std::vector<double> shortening, inner, travel, force;
     for (std::size_t k = c.samples.size() / 3; k < c.samples.size(); ++k) {
         shortening.push_back(c.samples[k].shortening);
+        inner.push_back(c.samples[k].inner_shortening);
         travel.push_back(c.samples[k].travel);
         force.push_back(c.samples[k].force);
     }
     const double gauge = c.length - c.spacing;  // between the end layers' centres
     const double k_ref = c.youngs_modulus * c.area / gauge;
     const double k = slope(shortening, force);
+    // The middle half alone, away from the contact's own compliance at the ends.
+    const double inner_ratio = slope(inner, force) / (c.youngs_modulus * c.area / c.inner_gauge);
     return relative("elastic-squeeze",
                     fmt::format("{}force / shortening slope vs E A0 / L0",
                                 total_lagrangian ? "with total_lagrangian: " : ""),
                     k, k_ref, 5,
                     fmt::format("slope {:.4g} N/m against {:.4g} N/m (shortening between the end "
                                 "layers); against the platen travel {:.4g} N/m (penalty contact "
-                                "in series); {} particles, {} steps",
-                                k, k_ref, slope(travel, force), c.particles, c.steps));
+                                "in series); the middle half alone {:.4f} of E A0 / L_middle; "
+                                "{} particles, {} steps",
+                                k, k_ref, slope(travel, force), inner_ratio, c.particles, c.steps));
 }
 
 CaseResult plastic_squeeze_case(CaseSize size, bool shepard_stress, bool total_lagrangian) {

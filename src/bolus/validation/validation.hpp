@@ -69,11 +69,13 @@ double open_sector(const Simulation& sim, int body);
 struct CompressionResult {
     struct Sample {
         double travel, shortening, force;  // m, m (between the end layers), N
+        double inner_shortening;           // m, between the layers at L0 / 4 and 3 L0 / 4
     };
     std::vector<Sample> samples;
     double youngs_modulus = 0, yield_stress = 0, area = 0, length = 0, spacing = 0;
     double max_plastic_strain = 0;
     double middle_radius = 0;  // at the end, from the middle slice's second moment
+    double inner_gauge = 0;    // m, the distance between the layers inner_shortening measures
     std::size_t particles = 0;
     long long steps = 0;
 };
