@@ -50,7 +50,8 @@ class TotalLagrangianRates {
   public:
     // The bonds of the reference configuration (view.reference_position): every pair of solid
     // particles of one body closer than the kernel's support (minimum image along periodic
-    // axes), with what the reference configuration fixes of each (its kernel terms).
+    // axes), with what the reference configuration fixes of each (its kernel terms, and the
+    // hourglass constant with settings.hourglass): pass evaluate() the same settings.
     void build_bonds(const TotalLagrangianView& view, const TotalLagrangianSettings& settings);
 
     // The bonded pairs' accelerations (eq. above, with the hourglass control and Monaghan's
