@@ -202,11 +202,12 @@ TEST(TotalLagrangian, APureBendingStressIsInEquilibriumAwayFromItsEnds) {
 TEST(TotalLagrangian, HourglassForceVanishesForAnAffineMotionAndPullsAStretchedBondBack) {
     const Mat3 A = some_matrix(0.1, 0.3, 0.2);
     const Vec3 X_ab{1e-3, 0.5e-3, 0};
-    const Vec3 f0 = hourglass_force(A, A, X_ab, A * X_ab, 1e-9, 1e-9, 3e6, 3e6, 1e8, 0.1);
+    const double constant = hourglass_constant(0.1, 1e-9, 1e-9, 1e8, X_ab);
+    const Vec3 f0 = hourglass_force(A, A, X_ab, A * X_ab, 3e6, 3e6, constant);
     EXPECT_LT(norm(f0), 1e-20);
     // b is farther from a than both gradients predict: a is pulled towards b (against x_ab).
     const Vec3 x_ab = 1.1 * (A * X_ab);
-    const Vec3 f = hourglass_force(A, A, X_ab, x_ab, 1e-9, 1e-9, 3e6, 3e6, 1e8, 0.1);
+    const Vec3 f = hourglass_force(A, A, X_ab, x_ab, 3e6, 3e6, constant);
     EXPECT_LT(dot(f, x_ab), 0);
 }
 

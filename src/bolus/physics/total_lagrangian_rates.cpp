@@ -74,7 +74,7 @@ void TotalLagrangianRates::build_bonds(const TotalLagrangianView& v,
                               : v.reference_position[i] - v.reference_position[j];
                 const double r0 = norm(R), V_j = v.mass[j] / v.rest_density[j];
                 bond_gradient_[b] = kernel.gradient_factor(r0);
-                bond_hourglass_[b] = 0.5 * s.hourglass * V_i * V_j * kernel.value(r0) / norm2(R);
+                bond_hourglass_[b] = hourglass_constant(s.hourglass, V_i, V_j, kernel.value(r0), R);
             }
         });
     });
@@ -195,21 +195,14 @@ void TotalLagrangianRates::evaluate(const TotalLagrangianView& v,
             const double F0 = bond_gradient_[k];
             Vec3 f = (V_i * volume_[j] * F0) * ((SK_i + stress_times_k_[j]) * R);
             const Vec3 x_ij = separation(x_i, v.position[j]);
-            const double r2 = norm2(x_ij);
-            if (s.hourglass > 0 && r2 > 0) {
-                // Ganzenmueller's control (total_lagrangian.hpp), its constant kept per bond.
-                const Vec3 unit = x_ij / std::sqrt(r2);
-                const double delta_i = dot(F_i * R - x_ij, unit);
-                const double delta_j = dot(deformation_gradient_[j] * R - x_ij, unit);
-                f += (bond_hourglass_[k] *
-                      (mi.youngs_modulus * delta_i + mj.youngs_modulus * delta_j)) *
-                     unit;
-            }
+            if (s.hourglass > 0)
+                f += hourglass_force(F_i, deformation_gradient_[j], R, x_ij, mi.youngs_modulus,
+                                     mj.youngs_modulus, bond_hourglass_[k]);
             const Vec3 v_ij = v_i - v.velocity[j];
             const double v_dot_r = dot(v_ij, x_ij);
             if (v_dot_r < 0) {
                 const double pi = monaghan_viscosity(
-                    v_dot_r, r2, eta2, s.h, 0.5 * (mi.sound_speed + mj.sound_speed),
+                    v_dot_r, norm2(x_ij), eta2, s.h, 0.5 * (mi.sound_speed + mj.sound_speed),
                     0.5 * (v.density[i] + v.density[j]), s.artificial_viscosity);
                 f -= (m_i * m_j * pi * F0) * x_ij;
                 heat += m_i * m_j * pi * F0 * v_dot_r;

@@ -48,19 +48,24 @@ inline Mat3 first_piola_kirchhoff(const SymTensor3& sigma, const Mat3& F) {
     return J * (to_mat3(sigma) * transpose(inverse(F)));
 }
 
-// Ganzenmueller's hourglass force on particle a from its bond to b (minus it on b).
-// `X_ab` and `x_ab` the reference and current separations a - b, `W0` the kernel at |X_ab|,
-// V the reference volumes, E the Young's moduli.
+// What the reference configuration fixes of Ganzenmueller's force on a bond: alpha / 2 V0_a V0_b
+// W0 / |X_ab|^2, with `W0` the kernel at |X_ab| and V0 the reference volumes.
+inline double hourglass_constant(double alpha, double V_a, double V_b, double W0,
+                                 const Vec3& X_ab) {
+    return 0.5 * alpha * V_a * V_b * W0 / norm2(X_ab);
+}
+
+// Ganzenmueller's hourglass force on particle a from its bond to b (minus it on b), `constant`
+// from hourglass_constant. `X_ab` and `x_ab` the reference and current separations a - b, E the
+// Young's moduli.
 inline Vec3 hourglass_force(const Mat3& F_a, const Mat3& F_b, const Vec3& X_ab, const Vec3& x_ab,
-                            double V_a, double V_b, double E_a, double E_b, double W0,
-                            double alpha) {
+                            double E_a, double E_b, double constant) {
     const double r = norm(x_ab);
     if (r <= 0) return {};
     const Vec3 unit = x_ab / r;
     const double delta_a = dot(F_a * X_ab - x_ab, unit);
     const double delta_b = dot(F_b * X_ab - x_ab, unit);
-    const double scale = 0.5 * alpha * V_a * V_b * W0 / norm2(X_ab);
-    return (scale * (E_a * delta_a + E_b * delta_b)) * unit;
+    return (constant * (E_a * delta_a + E_b * delta_b)) * unit;
 }
 
 }  // namespace bolus
