@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bolus/core/mat3.hpp"
+#include "bolus/core/sym_tensor3.hpp"
 #include "bolus/physics/solid/total_lagrangian.hpp"
 #include "bolus/physics/total_lagrangian_rates.hpp"
 #include "bolus/scene/builtin_scenes.hpp"
@@ -230,6 +231,110 @@ TEST(TotalLagrangian, APureBendingStressIsInEquilibriumAwayFromItsEnds) {
     }
     EXPECT_LT(worst, 1e-9 * scale);
     EXPECT_GT(at_ends, 1.0 * scale);  // the moment's load on the end faces
+}
+
+namespace {
+
+// The strain energy sum_a V_a psi(F_a) of Gray's plate (L 0.2 m, H 0.02 m, E 2 MPa, nu 0.3975,
+// plane strain, clamped over 4 layers at x < 0) bent into its first Euler-Bernoulli mode at a
+// small amplitude, against the continuum's E' I / 2 int w''^2 dx; and the same sum with each
+// particle's exact F (what the lattice's quadrature alone gives). psi is linear elasticity.
+struct PlateEnergy {
+    double discrete, quadrature;  // both as fractions of the continuum's
+};
+
+PlateEnergy bent_plate_energy(int layers) {
+    const double L = 0.2, H = 0.02, E = 2e6, nu = 0.3975, dx = H / layers, depth = 6 * dx;
+    const double G = E / (2 * (1 + nu)), lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
+    const int clamp = 4, columns = static_cast<int>(std::lround(L / dx)) + clamp;
+    const double kL = 1.875, k = kL / L, A = std::cos(kL) + std::cosh(kL),
+                 B = std::sin(kL) - std::sinh(kL);
+    auto w = [&](double x) {  // the mode and its first two derivatives, zero in the clamp
+        return x <= 0 ? 0
+                      : A * (std::cosh(k * x) - std::cos(k * x)) +
+                            B * (std::sinh(k * x) - std::sin(k * x));
+    };
+    auto w1 = [&](double x) {
+        return x <= 0 ? 0
+                      : k * (A * (std::sinh(k * x) + std::sin(k * x)) +
+                             B * (std::cosh(k * x) - std::cos(k * x)));
+    };
+    auto w2 = [&](double x) {
+        return x <= 0 ? 0
+                      : k * k *
+                            (A * (std::cosh(k * x) + std::cos(k * x)) +
+                             B * (std::sinh(k * x) + std::sin(k * x)));
+    };
+    // Plane sections, with the Poisson contraction that leaves sigma_yy = 0 in plane strain.
+    const double amplitude = 1e-6, poisson = nu / (1 - nu);
+    auto displacement = [&](const Vec3& X) {
+        return amplitude * Vec3{-X.y * w1(X.x), w(X.x) + 0.5 * poisson * X.y * X.y * w2(X.x), 0};
+    };
+    auto exact_F = [&](const Vec3& X) {
+        Mat3 F = Mat3::identity();
+        F(0, 0) -= amplitude * X.y * w2(X.x);
+        F(1, 1) += amplitude * poisson * X.y * w2(X.x);
+        return F;  // (the shear term, of order y^2 w''', is left out: it is 1e-3 of these)
+    };
+    auto psi = [&](const Mat3& F) {
+        const SymTensor3 e = symmetric_part(F - Mat3::identity());
+        return 0.5 * lambda * trace(e) * trace(e) + G * double_dot(e);
+    };
+    std::vector<Vec3> X;
+    for (int i = 0; i < columns; ++i)
+        for (int j = 0; j < layers; ++j)
+            for (int l = 0; l < 6; ++l)
+                X.push_back({(i - clamp + 0.5) * dx, (j + 0.5) * dx - 0.5 * H, (l + 0.5) * dx});
+    const std::size_t n = X.size();
+    std::vector<Vec3> x(n), v(n, Vec3{});
+    for (std::size_t a = 0; a < n; ++a) x[a] = X[a] + displacement(X[a]);
+    std::vector<double> rho(n, 1000), p(n, 0), m(n, 1000 * dx * dx * dx), rho0(n, 1000),
+        damage(n, 0);
+    std::vector<Mat3> S(n, Mat3{});
+    std::vector<std::int32_t> material(n, 0), id(n), body(n, 0);
+    for (std::size_t a = 0; a < n; ++a) id[a] = static_cast<std::int32_t>(a);
+    TotalLagrangianView view{X, v, X, rho, p, m, rho0, damage, S, material, id, body, {{E, 57}}};
+    const TotalLagrangianSettings settings{
+        KernelKind::cubic_spline,
+        1.3 * dx,
+        {},
+        0.1,
+        PeriodicBox{{-1, -1, 0}, {1, 1, depth}, {false, false, true}}};
+    TotalLagrangianRates tl;
+    tl.build_bonds(view, settings);
+    view.position = x;
+    tl.evaluate(view, settings);
+    double discrete = 0, quadrature = 0;
+    for (std::size_t a = 0; a < n; ++a) {
+        discrete += dx * dx * dx * psi(tl.deformation_gradient()[a]);
+        quadrature += dx * dx * dx * psi(exact_F(X[a]));
+    }
+    double w2_squared = 0;  // int_0^L w''^2 dx, by the midpoint rule
+    const int steps = 100000;
+    for (int i = 0; i < steps; ++i)
+        w2_squared += std::pow(w2((i + 0.5) * L / steps), 2) * L / steps;
+    const double continuum =
+        0.5 * E / (1 - nu * nu) * H * H * H / 12 * depth * w2_squared * amplitude * amplitude;
+    return {discrete / continuum, quadrature / continuum};
+}
+
+}  // namespace
+
+TEST(TotalLagrangian, ABentPlatesEnergyConvergesToTheContinuumsWithTheLatticesQuadrature) {
+    // The static half of the plate's period (docs/validation.md, "The plate's error budget"): a
+    // lattice of H / dx layers holds sum y_k^2 dx = (1 - (dx / H)^2) of the section's H^3 / 12,
+    // and next to the clamp the fit spreads the root's curvature over the kernel's width.
+    // Measured 2026-12-20: 0.9491 of the continuum (quadrature 0.9721) at 6 layers, 0.9820
+    // (0.9900) at 10. Half the period's error at 6 layers is here (2.6 % of 5.6 %).
+    const PlateEnergy six = bent_plate_energy(6), ten = bent_plate_energy(10);
+    EXPECT_NEAR(six.quadrature, 1 - 1.0 / 36, 1e-3);
+    EXPECT_NEAR(ten.quadrature, 1 - 1.0 / 100, 1e-3);
+    EXPECT_GT(six.discrete, 0.945);
+    EXPECT_LT(six.discrete, six.quadrature);
+    EXPECT_GT(ten.discrete, 0.979);
+    EXPECT_LT(ten.discrete, ten.quadrature);
+    // What the fit loses besides the quadrature falls by more than half from 6 to 10 layers.
+    EXPECT_LT(ten.quadrature - ten.discrete, 0.5 * (six.quadrature - six.discrete));
 }
 
 TEST(TotalLagrangian, HourglassForceVanishesForAnAffineMotionAndPullsAStretchedBondBack) {

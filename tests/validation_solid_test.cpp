@@ -126,12 +126,25 @@ TEST(ValidationSolid, RubberRingsReboundWholeInTotalLagrangianForm) {
 
 // In total Lagrangian form, with the deformation gradient fitted to second order, the plate's
 // period at V_f = 0.05 is within 10 % of the thin-plate value (5.35 % long measured,
-// docs/validation.md; at V_f = 0.01 5.6 %, against 5 %, so that one is not asserted).
+// docs/validation.md; at V_f = 0.01 5.6 % at this size, against 5 %: the next test).
 TEST(ValidationSolid, OscillatingPlateInTotalLagrangianForm) {
     const PlateResult p = validate_oscillating_plate(CaseSize::quick, 0.05, false, true);
     EXPECT_EQ(p.fragments, 1u);
     EXPECT_GE(p.half_periods, 2);
     EXPECT_LT(std::abs(p.period / p.theory_period - 1), 0.10)
+        << "period " << p.period << " s, thin-plate " << p.theory_period << " s";
+}
+
+// At small amplitude (V_f = 0.01) the period must be within 5 %. At the quick size (H / dx = 6)
+// it is 5.6 % long: the lattice's second moment and the clamp's edge, spread over the kernel,
+// each take a share that falls with dx (docs/validation.md, "The plate's error budget"). At the
+// full size (H / dx = 10, 6,240 particles, 154,504 steps, about an hour on one thread) it is
+// 3.1 % long.
+TEST(ValidationSolid, OscillatingPlateAtSmallAmplitudeInTotalLagrangianFormFullSize) {
+    const PlateResult p = validate_oscillating_plate(CaseSize::full, 0.01, false, true);
+    EXPECT_EQ(p.fragments, 1u);
+    EXPECT_GE(p.half_periods, 2);
+    EXPECT_LT(std::abs(p.period / p.theory_period - 1), 0.05)
         << "period " << p.period << " s, thin-plate " << p.theory_period << " s";
 }
 

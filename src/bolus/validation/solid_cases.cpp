@@ -500,15 +500,18 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
 }  // namespace
 
 std::vector<CaseResult> plate_cases(CaseSize size) {
-    // The paper's form at both amplitudes, and at V_f = 0.05 the two options beyond the paper
-    // that answer the plate's softness (docs/validation.md, "Why free surfaces are soft").
+    // The paper's form at both amplitudes, at V_f = 0.05 the two options beyond the paper that
+    // answer the plate's softness (docs/validation.md, "Why free surfaces are soft"), and the
+    // total Lagrangian form at V_f = 0.01 too (5.6 % long at the quick size, 3.1 % at the full:
+    // docs/validation.md, "The plate's error budget").
     struct Variant {
         double vf;
         bool shepard_stress, total_lagrangian;
     };
     std::vector<CaseResult> out;
-    for (const Variant v : {Variant{0.05, false, false}, Variant{0.01, false, false},
-                            Variant{0.05, true, false}, Variant{0.05, false, true}}) {
+    for (const Variant v :
+         {Variant{0.05, false, false}, Variant{0.01, false, false}, Variant{0.05, true, false},
+          Variant{0.05, false, true}, Variant{0.01, false, true}}) {
         const PlateResult p =
             validate_oscillating_plate(size, v.vf, v.shepard_stress, v.total_lagrangian);
         const char* option = v.shepard_stress     ? "with shepard_stress: "
