@@ -124,15 +124,25 @@ TEST(ValidationSolid, RubberRingsReboundWholeInTotalLagrangianForm) {
     EXPECT_GT(r.right_velocity, 10);
 }
 
+namespace {
+
+// The plate stays in one piece, swings through at least two half periods, and its period is
+// within `tolerance` (a fraction) of the thin-plate value.
+void expect_plate_period_within(const PlateResult& p, double tolerance) {
+    EXPECT_EQ(p.fragments, 1u);
+    EXPECT_GE(p.half_periods, 2);
+    EXPECT_LT(std::abs(p.period / p.theory_period - 1), tolerance)
+        << "period " << p.period << " s, thin-plate " << p.theory_period << " s";
+}
+
+}  // namespace
+
 // In total Lagrangian form, with the deformation gradient fitted to second order, the plate's
 // period at V_f = 0.05 is within 10 % of the thin-plate value (5.35 % long measured,
 // docs/validation.md; at V_f = 0.01 5.6 % at this size, against 5 %: the next test).
 TEST(ValidationSolid, OscillatingPlateInTotalLagrangianForm) {
-    const PlateResult p = validate_oscillating_plate(CaseSize::quick, 0.05, false, true);
-    EXPECT_EQ(p.fragments, 1u);
-    EXPECT_GE(p.half_periods, 2);
-    EXPECT_LT(std::abs(p.period / p.theory_period - 1), 0.10)
-        << "period " << p.period << " s, thin-plate " << p.theory_period << " s";
+    expect_plate_period_within(validate_oscillating_plate(CaseSize::quick, 0.05, false, true),
+                               0.10);
 }
 
 // At small amplitude (V_f = 0.01) the period must be within 5 %. At the quick size (H / dx = 6)
@@ -141,11 +151,7 @@ TEST(ValidationSolid, OscillatingPlateInTotalLagrangianForm) {
 // full size (H / dx = 10, 6,240 particles, 154,504 steps, about an hour on one thread) it is
 // 3.1 % long.
 TEST(ValidationSolid, OscillatingPlateAtSmallAmplitudeInTotalLagrangianFormFullSize) {
-    const PlateResult p = validate_oscillating_plate(CaseSize::full, 0.01, false, true);
-    EXPECT_EQ(p.fragments, 1u);
-    EXPECT_GE(p.half_periods, 2);
-    EXPECT_LT(std::abs(p.period / p.theory_period - 1), 0.05)
-        << "period " << p.period << " s, thin-plate " << p.theory_period << " s";
+    expect_plate_period_within(validate_oscillating_plate(CaseSize::full, 0.01, false, true), 0.05);
 }
 
 // In total Lagrangian form the squeezed plastic cylinder carries sigma_y A0 L0 / L to within
