@@ -122,9 +122,12 @@ void NeighbourLists::build_with(std::size_t n, Gather&& gather) {
             // A smaller team than asked for would leave blocks unlisted: take the two passes.
             overflow = omp_get_num_threads() != team;
             for (std::size_t i = lo; i < hi && !overflow; ++i) {
-                gather(i, [&](std::uint32_t j) {
+                // emit(j, keep) lists j where keep, without a branch on it: a candidate is in
+                // range about one time in three, at random, which a branch mispredicts. The
+                // slot is written either way and kept only where keep.
+                gather(i, [&](std::uint32_t j, bool keep = true) {
                     if (at < end) indices_[at] = j;
-                    ++at;
+                    at += keep;
                 });
                 overflow = at > end;
                 offsets_[i + 1] = at;
@@ -150,14 +153,16 @@ void NeighbourLists::build_with(std::size_t n, Gather&& gather) {
     } else {
         parallel_for(n, [&](std::size_t i) {
             std::uint64_t count = 0;
-            gather(i, [&](std::uint32_t) { ++count; });
+            gather(i, [&](std::uint32_t, bool keep = true) { count += keep; });
             offsets_[i + 1] = count;
         });
         for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
         indices_.resize(offsets_[n]);
         parallel_for(n, [&](std::size_t i) {
             std::uint64_t at = offsets_[i];
-            gather(i, [&](std::uint32_t j) { indices_[at++] = j; });
+            gather(i, [&](std::uint32_t j, bool keep = true) {
+                if (keep) indices_[at++] = j;  // the next particle's slot is another thread's
+            });
         });
     }
     region_share_.resize(threads);
@@ -190,7 +195,7 @@ void NeighbourLists::build(std::span<const Vec3> points, const CellGrid& grid, d
             grid.for_each_run_near(xi, radius, /*forward=*/true,
                                    [&](std::uint32_t begin, std::uint32_t end) {
                                        for (std::uint32_t j = std::max(begin, after); j < end; ++j)
-                                           if (norm2(xi - points[j]) < r2) emit(j);
+                                           emit(j, norm2(xi - points[j]) < r2);
                                    });
         });
     } else if (half && grid.in_cell_order()) {
@@ -235,7 +240,7 @@ void NeighbourLists::build_cross(std::span<const Vec3> points, std::span<const V
             other_grid.for_each_run_near(xi, radius, /*forward=*/false,
                                          [&](std::uint32_t begin, std::uint32_t end) {
                                              for (std::uint32_t k = begin; k < end; ++k)
-                                                 if (norm2(xi - others[k]) < r2) emit(other_ids[k]);
+                                                 emit(other_ids[k], norm2(xi - others[k]) < r2);
                                          });
         });
         sort_each_list();
