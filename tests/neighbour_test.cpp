@@ -203,6 +203,8 @@ TEST(Neighbours, RowSearchesMatchBruteForceForCellsSmallerThanTheRadius) {
             const auto got = half.of(i);
             ASSERT_EQ(std::set<std::uint32_t>(got.begin(), got.end()), expected)
                 << "particle " << i << ", cell " << cell;
+            // Ascending by construction (the rows are searched in cell order), not by a sort.
+            ASSERT_TRUE(std::is_sorted(got.begin(), got.end())) << "particle " << i;
         }
 
         // Samples on a slab in cell order, queried from points that reach beyond it on every

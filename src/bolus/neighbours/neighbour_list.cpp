@@ -198,6 +198,9 @@ void NeighbourLists::build(std::span<const Vec3> points, const CellGrid& grid, d
                                            emit(j, norm2(xi - points[j]) < r2);
                                    });
         });
+        // The rows come in ascending cell order and the points are in cell order: each list
+        // is ascending already (tested), and sort_each_list would only check it.
+        return;
     } else if (half && grid.in_cell_order()) {
         // The points of a cell are an index range: a half list searches only j > i.
         build_with(points.size(), [&](std::size_t i, auto&& emit) {
