@@ -541,6 +541,7 @@ void Simulation::rebuild_lists() {
         }
     wall_pairs_.remap(local);
     walls_.set_active(active_samples_);
+    packed_stale_ = true;
     walls_.mark_built(time_);
     rebuild_requested_ = false;
     ++rebuilds_;
@@ -589,7 +590,9 @@ void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
         rates_.stress_rate = store_[f_.stress_rate];
     }
     const std::span<const double> pressure = half_pressure_;
-    pack_active_samples();
+    // Static walls' samples change only with the active set (at a list build).
+    if (packed_stale_ || walls_.any_moving()) pack_active_samples();
+    packed_stale_ = false;
     const ParticleView view{
         x, v, rho, pressure, store_[f_.mass], store_[f_.viscosity], store_[f_.rest_density]};
     rates_.acceleration = store_[f_.acceleration];

@@ -214,6 +214,7 @@ class Simulation {
     };
     void pack_active_samples();
     PackedSamples packed_;
+    bool packed_stale_ = true;  // packed_ no longer holds the active samples as they are
     WallView wall_view_;
     Rates rates_;
     RateWorkspace workspace_;

@@ -83,6 +83,11 @@ class Walls {
     void mark_built(double t);
 
     const std::vector<WallBody>& bodies() const { return bodies_; }
+    bool any_moving() const {
+        for (const WallBody& b : bodies_)
+            if (b.moving()) return true;
+        return false;
+    }
     const WallSamples& samples() const { return samples_; }
     std::size_t size() const { return samples_.size(); }
 
