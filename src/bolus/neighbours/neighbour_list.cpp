@@ -105,6 +105,18 @@ void NeighbourLists::build_with(std::size_t n, Gather&& gather) {
     // order. A region that overflows (the first build, or a sudden change) falls back to two
     // passes: count, prefix-sum, fill. The result does not depend on the thread count.
     const std::size_t threads = static_cast<std::size_t>(omp_get_max_threads());
+    // Each thread's block of particles is of about equal work by the last build's lists (a
+    // particle's list length plus one), which the sort leaves nearly where they were: equal
+    // counts gave the dam break's lower half 58 % of the half lists' time (near the free
+    // surface lists are short) and 67 % of the wall lists'. Equal counts at the first build.
+    std::vector<std::size_t> cut(threads + 1);
+    const bool have_last = offsets_.size() == n + 1;
+    for (std::size_t t = 0; t <= threads; ++t)
+        cut[t] = have_last ? balanced_split(t, threads, n,
+                                            [&](std::size_t i) {
+                                                return static_cast<double>(offsets_[i] + i);
+                                            })
+                           : n * t / threads;
     offsets_.assign(n + 1, 0);
     std::vector<std::uint64_t> region(threads + 1, 0), used(threads, 0);
     bool overflow = region_share_.size() != threads;  // no last build to size the regions by
@@ -116,7 +128,7 @@ void NeighbourLists::build_with(std::size_t n, Gather&& gather) {
 #pragma omp parallel num_threads(team) reduction(|| : overflow)
         {
             const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-            const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
+            const std::size_t lo = cut[t], hi = cut[t + 1];
             std::uint64_t at = region[t];
             const std::uint64_t end = region[t + 1];
             // A smaller team than asked for would leave blocks unlisted: take the two passes.
@@ -139,7 +151,7 @@ void NeighbourLists::build_with(std::size_t n, Gather&& gather) {
         // Close the gaps between the regions, in thread order.
         std::uint64_t start = 0;
         for (std::size_t t = 0; t < threads; ++t) {
-            const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
+            const std::size_t lo = cut[t], hi = cut[t + 1];
             const std::uint64_t shift = region[t] - start;
             if (shift > 0) {
                 std::copy(indices_.begin() + static_cast<std::ptrdiff_t>(region[t]),
@@ -166,10 +178,8 @@ void NeighbourLists::build_with(std::size_t n, Gather&& gather) {
         });
     }
     region_share_.resize(threads);
-    for (std::size_t t = 0; t < threads; ++t) {
-        const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
-        region_share_[t] = offsets_[hi] - offsets_[lo];
-    }
+    for (std::size_t t = 0; t < threads; ++t)
+        region_share_[t] = offsets_[cut[t + 1]] - offsets_[cut[t]];
 }
 
 void NeighbourLists::sort_each_list() {
