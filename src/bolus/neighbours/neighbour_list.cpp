@@ -107,8 +107,8 @@ void NeighbourLists::build_with(std::size_t n, Gather&& gather) {
     const std::size_t threads = static_cast<std::size_t>(omp_get_max_threads());
     // Each thread's block of particles is of about equal work by the last build's lists (a
     // particle's list length plus one), which the sort leaves nearly where they were: equal
-    // counts gave the dam break's lower half 58 % of the half lists' time (near the free
-    // surface lists are short) and 67 % of the wall lists'. Equal counts at the first build.
+    // counts gave the dam break's lower half 58 % of the half lists' time and 67 % of the wall
+    // lists'. Equal counts at the first build.
     std::vector<std::size_t> cut(threads + 1);
     const bool have_last = offsets_.size() == n + 1;
     for (std::size_t t = 0; t <= threads; ++t)
