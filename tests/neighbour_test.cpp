@@ -195,6 +195,12 @@ TEST(Neighbours, RowSearchesMatchBruteForceForCellsSmallerThanTheRadius) {
         ASSERT_TRUE(grid.in_cell_order());
         NeighbourLists half;
         half.build(sorted, grid, radius, box, true);
+        // A second build cuts the threads' blocks by the first one's list lengths, and the
+        // regions are sized from its shares: the same lists either way.
+        const std::vector<std::uint32_t> first(half.indices().begin(), half.indices().end());
+        half.build(sorted, grid, radius, box, true);
+        ASSERT_TRUE(
+            std::equal(first.begin(), first.end(), half.indices().begin(), half.indices().end()));
         for (std::size_t i = 0; i < sorted.size(); ++i) {
             std::set<std::uint32_t> expected;
             for (std::size_t j = i + 1; j < sorted.size(); ++j)
@@ -240,18 +246,15 @@ TEST(Neighbours, RowSearchesMatchBruteForceForCellsSmallerThanTheRadius) {
 TEST(Neighbours, SearchCellsAreHalfTheRadiusUnlessFarFlungPointsWouldBlowUpTheGrid) {
     const double radius = 0.01;
     auto points = random_points(5000, {0, 0, 0}, {0.1, 0.1, 0.1}, 21);
-    EXPECT_EQ(search_cell_size(bounding_box(std::span<const Vec3>(points)), points.size(), radius,
-                               PeriodicBox{}),
-              0.5 * radius);
+    auto cell_for = [&](const PeriodicBox& box) {
+        return search_cell_size(bounding_box(std::span<const Vec3>(points)), points.size(), radius,
+                                box);
+    };
+    EXPECT_EQ(cell_for(PeriodicBox{}), 0.5 * radius);
     // Periodic axes take the 27-cell search, whose cells are the radius.
-    const PeriodicBox periodic{{0, 0, 0}, {0.1, 0.1, 0.1}, {false, true, false}};
-    EXPECT_EQ(search_cell_size(bounding_box(std::span<const Vec3>(points)), points.size(), radius,
-                               periodic),
-              radius);
+    EXPECT_EQ(cell_for(PeriodicBox{{0, 0, 0}, {0.1, 0.1, 0.1}, {false, true, false}}), radius);
     // One point a metre off: half-radius cells over the box would be 200^3 = 8e6 for 5,001
     // points.
     points.push_back({1.0, 1.0, 1.0});
-    EXPECT_EQ(search_cell_size(bounding_box(std::span<const Vec3>(points)), points.size(), radius,
-                               PeriodicBox{}),
-              radius);
+    EXPECT_EQ(cell_for(PeriodicBox{}), radius);
 }
