@@ -106,16 +106,15 @@ TEST(WallPenalty, TangentialKernelMatchesTheFunctions) {
 }
 
 TEST(TimeStep, ViscousLimitOfEq5) {
-    // Inviscid: 0.5 h / c; very viscous: 0.5 h / (2 xi mu / (h rho)).
-    EXPECT_DOUBLE_EQ(viscous_courant_step(0.01, 10, 4.963, 0, 1000, 0.5), 0.5 * 0.01 / 10);
-    EXPECT_NEAR(viscous_courant_step(0.01, 0, 4.963, 1.0, 1000, 0.5),
+    // Inviscid: 0.5 h / c; very viscous (mu 1 Pa s, rho 1000 kg/m^3): 0.5 h / (2 xi nu / h).
+    EXPECT_DOUBLE_EQ(viscous_courant_step(0.01, 10, 4.963, 0, 0.5), 0.5 * 0.01 / 10);
+    EXPECT_NEAR(viscous_courant_step(0.01, 0, 4.963, 1.0 / 1000, 0.5),
                 0.5 * 0.01 / (2 * 4.963 * 1.0 / (0.01 * 1000)), 1e-15);
     EXPECT_NEAR(force_step(0.01, 100), 0.25 * 0.01, 1e-15);
-    // The viscous diffusion limit h^2 rho / (8 xi mu), half of eq. 5's viscous limit.
-    EXPECT_NEAR(viscous_diffusion_step(0.01, 4.963, 1.0, 1000), 0.01 * 0.01 * 1000 / (8 * 4.963),
+    // The viscous diffusion limit h^2 / (8 xi nu), half of eq. 5's viscous limit.
+    EXPECT_NEAR(viscous_diffusion_step(0.01, 4.963, 1.0 / 1000), 0.01 * 0.01 * 1000 / (8 * 4.963),
                 1e-15);
-    EXPECT_EQ(viscous_diffusion_step(0.01, 4.963, 0, 1000),
-              std::numeric_limits<double>::infinity());
+    EXPECT_EQ(viscous_diffusion_step(0.01, 4.963, 0), std::numeric_limits<double>::infinity());
 }
 
 // The predictor-corrector damps v' = -lambda v stably only for lambda dt < 2/3, the bound the

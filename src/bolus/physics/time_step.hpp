@@ -1,11 +1,14 @@
 // The time-step rule for the fluid (paper eq. 5; Cleary 1998) and a force criterion
 // (Monaghan 1992, eq. 10.3) that also covers the wall penalty's stiffness:
 //
-//   dt_a = courant * h / (c + 2 xi mu_a / (h rho_a))             (5), courant = 0.5
-//   dt_v = h^2 rho_a / (8 xi mu_a)                               viscous diffusion, below
+//   dt_a = courant * h / (c + 2 xi nu_a / h)                     (5), courant = 0.5
+//   dt_v = h^2 / (8 xi nu_a)                                     viscous diffusion, below
 //   dt_f = 0.25 sqrt(h / |a_a|)
 //   dt_w = 0.5 r0 / sqrt(D (p1 - p2))   when there are walls (physics/wall_penalty.hpp)
 //   dt   = min(dt_w, min over a of min(dt_a, dt_v, dt_f))
+// with nu_a = mu_a / rho_a. Each of dt_a, dt_v and dt_f falls as nu_a or |a_a| grows, so the
+// minimum over the particles is the step of the largest nu_a and the largest |a_a|: a scan
+// finds those two maxima and the steps are computed once.
 //
 // Why dt_v: where the viscosity dominates (2 xi mu / (h rho) >> c), eq. 5 tends to
 // 0.25 h^2 rho / (xi mu), and that is unstable with this integrator. Eq. 2's viscous term on a
@@ -28,13 +31,13 @@
 
 namespace bolus {
 
-inline double viscous_courant_step(double h, double c, double xi, double mu, double rho,
-                                   double courant) {
-    return courant * h / (c + 2 * xi * mu / (h * rho));
+// nu: the kinematic viscosity mu / rho.
+inline double viscous_courant_step(double h, double c, double xi, double nu, double courant) {
+    return courant * h / (c + 2 * xi * nu / h);
 }
 
-inline double viscous_diffusion_step(double h, double xi, double mu, double rho) {
-    return mu > 0 ? h * h * rho / (8 * xi * mu) : std::numeric_limits<double>::infinity();
+inline double viscous_diffusion_step(double h, double xi, double nu) {
+    return nu > 0 ? h * h / (8 * xi * nu) : std::numeric_limits<double>::infinity();
 }
 
 inline double force_step(double h, double acceleration_magnitude) {

@@ -883,29 +883,28 @@ Simulation::ParticleScan Simulation::scan_particles() const {
     const auto mu = store_[f_.viscosity];
     const auto a = store_[f_.acceleration];
     const std::size_t n = x.size();
-    const double xi = settings_.cleary_xi;
-    const double c = sound_speed_, h = h_, courant = scene_.courant;
-    // One pass for both: the lowest index of a bad particle (as the largest -i, so the report
-    // does not depend on the threads) and eq. 5's step (its min as the max of the inverse).
-    const auto [worst, inverse] = parallel_max_each<2>(
-        n, {-static_cast<double>(n), 0.0}, [&](std::size_t i) -> std::array<double, 2> {
+    // One pass for all three: the lowest index of a bad particle (as the largest -i, so the
+    // report does not depend on the threads) and the two maxima that set eq. 5's step.
+    const auto [worst, nu, a2] = parallel_max_each<3>(
+        n, {-static_cast<double>(n), 0.0, 0.0}, [&](std::size_t i) -> std::array<double, 3> {
             bool ok = is_finite(x[i]) && is_finite(v[i]) && std::isfinite(rho[i]) && rho[i] > 0;
             for (int k = 0; k < 3 && ok; ++k)
                 ok = box_.periodic[k] ||
                      (x[i][k] >= scene_.domain_min[k] && x[i][k] <= scene_.domain_max[k]);
-            const double viscous = std::min(viscous_courant_step(h, c, xi, mu[i], rho[i], courant),
-                                            viscous_diffusion_step(h, xi, mu[i], rho[i]));
-            const double force = force_step(h, norm(a[i]));
-            return {ok ? -static_cast<double>(n) : -static_cast<double>(i),
-                    1.0 / std::min(viscous, force)};
+            return {ok ? -static_cast<double>(n) : -static_cast<double>(i), mu[i] / rho[i],
+                    norm2(a[i])};
         });
-    return {static_cast<std::size_t>(-worst), inverse};
+    return {static_cast<std::size_t>(-worst), nu, a2};
 }
 
 double Simulation::next_time_step(const ParticleScan& scan) const {
     const double c = sound_speed_, h = h_, courant = scene_.courant;
-    const double inverse = scan.inverse_step;
-    double dt = inverse > 0 && !scene_.fluids.empty() ? 1.0 / inverse : 1e300;
+    const double xi = settings_.cleary_xi;
+    double dt = 1e300;
+    if (store_.size() > 0 && !scene_.fluids.empty())
+        dt = std::min({viscous_courant_step(h, c, xi, scan.max_kinematic_viscosity, courant),
+                       viscous_diffusion_step(h, xi, scan.max_kinematic_viscosity),
+                       force_step(h, std::sqrt(scan.max_acceleration2))});
     if (scene_.fluids.empty() && !has_solids()) dt = courant * h / c;
     if (has_solids()) {
         // eq. 13 at the fastest solid's longitudinal wave speed, sqrt((K + 4 G / 3) / rho0),

@@ -169,7 +169,9 @@ class Simulation {
     struct ParticleScan {
         std::size_t first_bad;  // the lowest index of a particle that is not finite, has a
                                 // density <= 0 or left the domain; the particle count if none
-        double inverse_step;    // 1 / eq. 5's step, its smallest over the particles
+        // The largest mu / rho and |a|^2 over the particles: eq. 5's step and the force
+        // criterion are theirs (physics/time_step.hpp).
+        double max_kinematic_viscosity, max_acceleration2;
     };
     ParticleScan scan_particles() const;
     double next_time_step(const ParticleScan& scan) const;
