@@ -10,16 +10,6 @@
 
 namespace bolus {
 
-int CellGrid::cell_coord(double x, int axis) const {
-    int c = static_cast<int>(std::floor((x - origin_[axis]) / cell_size_[axis]));
-    if (periodic_[axis]) {
-        c %= dims_[axis];
-        if (c < 0) c += dims_[axis];
-        return c;
-    }
-    return std::clamp(c, 0, dims_[axis] - 1);
-}
-
 void CellGrid::build(std::span<const Vec3> points, double min_cell, const PeriodicBox& box) {
     if (!(min_cell > 0)) throw std::logic_error("CellGrid: cell size must be positive");
     periodic_ = box.periodic;
@@ -42,6 +32,7 @@ void CellGrid::build(std::span<const Vec3> points, double min_cell, const Period
             origin_[a] = lo[a];
             cell_size_[a] = std::max(min_cell, extent / dims_[a] * (1 + 1e-12));
         }
+        inverse_cell_size_[a] = 1 / cell_size_[a];
     }
     const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
     if (cells > (1u << 27)) throw std::runtime_error("CellGrid: too many cells");

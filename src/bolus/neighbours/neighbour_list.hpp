@@ -95,13 +95,24 @@ class CellGrid {
     std::array<int, 3> dims() const { return dims_; }
 
   private:
-    int cell_coord(double x, int axis) const;
+    // Inline and by a multiplication: the row search calls it twice per row of cells (a call
+    // and a division each were 2 % of the fluid bench).
+    int cell_coord(double x, int axis) const {
+        int c = static_cast<int>(std::floor((x - origin_[axis]) * inverse_cell_size_[axis]));
+        if (periodic_[axis]) {
+            c %= dims_[axis];
+            if (c < 0) c += dims_[axis];
+            return c;
+        }
+        return std::clamp(c, 0, dims_[axis] - 1);
+    }
     std::size_t linear(int i, int j, int k) const {
         return (static_cast<std::size_t>(k) * dims_[1] + j) * dims_[0] + i;
     }
 
     Vec3 origin_;
     Vec3 cell_size_;
+    Vec3 inverse_cell_size_;  // 1 / cell_size_
     std::array<int, 3> dims_{1, 1, 1};
     std::array<bool, 3> periodic_{false, false, false};
     std::vector<std::uint32_t> cell_start_;  // dims product + 1
