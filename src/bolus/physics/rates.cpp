@@ -78,6 +78,11 @@ inline void add_reaction(RateWorkspace::Accumulator& acc, std::uint32_t body, Ve
     }
 }
 
+// Four doubles in one SIMD register (GCC's vector extension): a particle's d v / dt and
+// d rho / dt, as RateWorkspace::Accumulator::Sum lays them out.
+using Lane4 = double __attribute__((vector_size(32)));
+static_assert(sizeof(Lane4) == sizeof(RateWorkspace::Accumulator::Sum));
+
 // A block of one particle's pairs: the separations r_ab, and (kernel_terms) r^2 with the kernel's
 // gradient factor F and value W (when asked), zero outside the support.
 struct PairBlock {
@@ -304,6 +309,7 @@ inline void fluid_pairs_blocked(const K kern, const RateWorkspace::PairState si,
     alignas(64) double continuity[PairBlock::size], push[PairBlock::size];
     const double av_alpha = fluid_av.alpha, av_beta = fluid_av.beta;
     const double r_min = 1e-9 * h;  // keeps 1 / r finite for coincident particles
+    Lane4 sums_i{};                 // -a_i and d rho_i / dt, of these pairs
     for (std::size_t start = 0; start < list.size(); start += PairBlock::size) {
         const std::size_t len = std::min(PairBlock::size, list.size() - start);
         const std::uint32_t* const jj = list.data() + start;
@@ -341,16 +347,22 @@ inline void fluid_pairs_blocked(const K kern, const RateWorkspace::PairState si,
             continuity[k] = v_dot_r * F;
             push[k] = bracket * F;
         }
+        // The pair's four sums (d v / dt and d rho / dt) as one 4-lane vector: j's are then one
+        // load, one multiply-add and one store of its 32-byte record, and i's one multiply-add
+        // (i keeps -a_i in its first three lanes, so that one add serves all four).
         for (std::size_t k = 0; k < len; ++k) {
             const std::uint32_t j = jj[k];
             const double m_j = state[j].m;
-            drho_i += m_j * continuity[k];
-            sum[j].density_rate += si.m * continuity[k];
-            const Vec3 p{push[k] * rx[k], push[k] * ry[k], push[k] * rz[k]};
-            a_i -= m_j * p;
-            sum[j].acceleration += si.m * p;
+            const Lane4 c{push[k] * rx[k], push[k] * ry[k], push[k] * rz[k], continuity[k]};
+            sums_i += m_j * c;
+            Lane4 s_j;
+            std::memcpy(&s_j, &sum[j], sizeof s_j);
+            s_j += si.m * c;
+            std::memcpy(static_cast<void*>(&sum[j]), &s_j, sizeof s_j);
         }
     }
+    a_i -= Vec3{sums_i[0], sums_i[1], sums_i[2]};
+    drho_i += sums_i[3];
 }
 
 template <SmoothingKernel K, bool Periodic, bool Diffusion, bool Xsph, bool Solids>
