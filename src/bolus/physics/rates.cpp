@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cstddef>
 #include <cstring>
 
 #include "bolus/core/parallel.hpp"
@@ -287,6 +288,67 @@ inline void wall_artificial_viscosity_terms(const Vec3 v_i, double rho_i, double
     }
 }
 
+// The first eight values of a block of neighbours' pair states (position, velocity, P / rho^2,
+// rho: RateWorkspace::PairState's leading 64 bytes), one array per value, so that the pair
+// loop reads them as contiguous vectors instead of assembling each lane from a scalar load.
+struct NeighbourBlock {
+    static constexpr std::size_t size = PairBlock::size;
+    alignas(64) double x[size], y[size], z[size], vx[size], vy[size], vz[size], p_over_rho2[size],
+        rho[size];
+};
+static_assert(offsetof(RateWorkspace::PairState, rho) == 7 * sizeof(double));
+
+inline void load_neighbours(const RateWorkspace::PairState* state, const std::uint32_t* jj,
+                            std::size_t len, NeighbourBlock& b) {
+    double* const columns[8] = {b.x, b.y, b.z, b.vx, b.vy, b.vz, b.p_over_rho2, b.rho};
+    std::size_t k = 0;
+#if defined(__AVX512F__)
+    // Eight neighbours at a time: each one's 64 bytes in one load, then an 8 x 8 transpose in
+    // three rounds of two-input shuffles (GCC's vector extension; one vpermt2pd each). GCC 12
+    // emits no gathers on this machine and builds a gathered lane from a scalar load and an
+    // insert: for eight values a pair this is about a third faster (docs/performance.md).
+    using V = double __attribute__((vector_size(64)));
+    using I = long long __attribute__((vector_size(64)));
+    auto row = [&](std::size_t q) {
+        V v;
+        std::memcpy(&v, &state[jj[q]], sizeof v);
+        return v;
+    };
+    for (; k + 8 <= len; k += 8) {
+        const V r0 = row(k), r1 = row(k + 1), r2 = row(k + 2), r3 = row(k + 3), r4 = row(k + 4),
+                r5 = row(k + 5), r6 = row(k + 6), r7 = row(k + 7);
+        constexpr I even{0, 8, 2, 10, 4, 12, 6, 14}, odd{1, 9, 3, 11, 5, 13, 7, 15};
+        const V a0 = __builtin_shuffle(r0, r1, even), a1 = __builtin_shuffle(r0, r1, odd),
+                a2 = __builtin_shuffle(r2, r3, even), a3 = __builtin_shuffle(r2, r3, odd),
+                a4 = __builtin_shuffle(r4, r5, even), a5 = __builtin_shuffle(r4, r5, odd),
+                a6 = __builtin_shuffle(r6, r7, even), a7 = __builtin_shuffle(r6, r7, odd);
+        constexpr I pairs_lo{0, 1, 8, 9, 4, 5, 12, 13}, pairs_hi{2, 3, 10, 11, 6, 7, 14, 15};
+        const V b0 = __builtin_shuffle(a0, a2, pairs_lo), b2 = __builtin_shuffle(a0, a2, pairs_hi),
+                b1 = __builtin_shuffle(a1, a3, pairs_lo), b3 = __builtin_shuffle(a1, a3, pairs_hi),
+                b4 = __builtin_shuffle(a4, a6, pairs_lo), b6 = __builtin_shuffle(a4, a6, pairs_hi),
+                b5 = __builtin_shuffle(a5, a7, pairs_lo), b7 = __builtin_shuffle(a5, a7, pairs_hi);
+        constexpr I quads_lo{0, 1, 2, 3, 8, 9, 10, 11}, quads_hi{4, 5, 6, 7, 12, 13, 14, 15};
+        const V c[8] = {__builtin_shuffle(b0, b4, quads_lo), __builtin_shuffle(b1, b5, quads_lo),
+                        __builtin_shuffle(b2, b6, quads_lo), __builtin_shuffle(b3, b7, quads_lo),
+                        __builtin_shuffle(b0, b4, quads_hi), __builtin_shuffle(b1, b5, quads_hi),
+                        __builtin_shuffle(b2, b6, quads_hi), __builtin_shuffle(b3, b7, quads_hi)};
+        for (int f = 0; f < 8; ++f) std::memcpy(columns[f] + k, &c[f], sizeof c[f]);
+    }
+#endif
+#pragma omp simd
+    for (std::size_t q = k; q < len; ++q) {
+        const RateWorkspace::PairState& t = state[jj[q]];
+        b.x[q] = t.x.x;
+        b.y[q] = t.x.y;
+        b.z[q] = t.x.z;
+        b.vx[q] = t.v.x;
+        b.vy[q] = t.v.y;
+        b.vz[q] = t.v.z;
+        b.p_over_rho2[q] = t.p_over_rho2;
+        b.rho[q] = t.rho;
+    }
+}
+
 // One particle's fluid pairs (eqs. 1-2, with the optional fluid artificial viscosity), in blocks:
 // the first loop computes each pair's two scalars (its eq. 1 term and eq. 2 bracket times F)
 // lane by lane, free of branches and of stores to other particles, so that it vectorises; the
@@ -303,9 +365,10 @@ inline void fluid_pairs_blocked(const K kern, const RateWorkspace::PairState si,
     // Only the block's separations are used: r^2 and F are computed in the pair loop itself.
     // Taking them from kernel_terms (one copy of that code) measured 2-3 % slower, interleaved.
     PairBlock b;
-    const double* const rx = b.rx;
-    const double* const ry = b.ry;
-    const double* const rz = b.rz;
+    NeighbourBlock nb;
+    double* const rx = b.rx;
+    double* const ry = b.ry;
+    double* const rz = b.rz;
     alignas(64) double continuity[PairBlock::size], push[PairBlock::size];
     const double av_alpha = fluid_av.alpha, av_beta = fluid_av.beta;
     const double r_min = 1e-9 * h;  // keeps 1 / r finite for coincident particles
@@ -313,36 +376,44 @@ inline void fluid_pairs_blocked(const K kern, const RateWorkspace::PairState si,
     for (std::size_t start = 0; start < list.size(); start += PairBlock::size) {
         const std::size_t len = std::min(PairBlock::size, list.size() - start);
         const std::uint32_t* const jj = list.data() + start;
-        separations<Periodic>(
-            si.x, jj, len, [state](std::uint32_t j) -> const Vec3& { return state[j].x; }, box, b);
+        load_neighbours(state, jj, len, nb);
 #pragma omp simd
         for (std::size_t k = 0; k < len; ++k) {
-            const RateWorkspace::PairState& sj = state[jj[k]];
+            const Vec3 xj{nb.x[k], nb.y[k], nb.z[k]};
+            const Vec3 r = Periodic ? box.separation(si.x, xj) : si.x - xj;
+            rx[k] = r.x;
+            ry[k] = r.y;
+            rz[k] = r.z;
+        }
+#pragma omp simd
+        for (std::size_t k = 0; k < len; ++k) {
+            const double rho_j = nb.rho[k];
             const double r2 = rx[k] * rx[k] + ry[k] * ry[k] + rz[k] * rz[k];
             const bool inside = r2 < cutoff2;
             // The divider limits this loop: one division serves both the kernel's 1 / r and
             // eq. 2's viscous denominator rho_a rho_b (r^2 + eta^2).
             const double r = std::max(std::sqrt(r2), r_min);
-            const double denominator = si.rho * sj.rho * (r2 + eta2);
+            const double denominator = si.rho * rho_j * (r2 + eta2);
             const double inverse = 1.0 / (r * denominator);
             const double F =
                 inside ? kern.gradient_factor_branchless(r, inverse * denominator) : 0.0;
-            const double v_dot_r =
-                (si.v.x - sj.v.x) * rx[k] + (si.v.y - sj.v.y) * ry[k] + (si.v.z - sj.v.z) * rz[k];
+            const double v_dot_r = (si.v.x - nb.vx[k]) * rx[k] + (si.v.y - nb.vy[k]) * ry[k] +
+                                   (si.v.z - nb.vz[k]) * rz[k];
             double mu_pair = 2 * si.mu;  // cleary_pair_viscosity of equal viscosities
             if constexpr (!Plain) {
-                const double mu_sum = si.mu + sj.mu;
-                mu_pair = si.mu == sj.mu ? 2 * si.mu
-                          : mu_sum > 0   ? 4 * si.mu * sj.mu / mu_sum
-                                         : 0.0;  // cleary_pair_viscosity
+                const double mu_j = state[jj[k]].mu;
+                const double mu_sum = si.mu + mu_j;
+                mu_pair = si.mu == mu_j ? 2 * si.mu
+                          : mu_sum > 0  ? 4 * si.mu * mu_j / mu_sum
+                                        : 0.0;  // cleary_pair_viscosity
             }
-            double bracket = momentum_bracket_from_inverse(si.p_over_rho2, sj.p_over_rho2, mu_pair,
-                                                           xi, v_dot_r, inverse * r);
+            double bracket = momentum_bracket_from_inverse(si.p_over_rho2, nb.p_over_rho2[k],
+                                                           mu_pair, xi, v_dot_r, inverse * r);
             if constexpr (!Plain) {
                 // Monaghan's term where the pair closes.
                 const double mu_av = v_dot_r < 0 ? h * v_dot_r / (r2 + eta2) : 0.0;
                 bracket += (-av_alpha * sound_speed * mu_av + av_beta * mu_av * mu_av) /
-                           (0.5 * (si.rho + sj.rho));
+                           (0.5 * (si.rho + rho_j));
             }
             continuity[k] = v_dot_r * F;
             push[k] = bracket * F;
