@@ -185,6 +185,17 @@ void CellGrid::for_each_run_near(const Vec3& x, double radius, bool forward, F&&
         return std::max(0.0, std::max(lo - x[a], x[a] - hi) - 1e-9 * cell_size_[a]);
     };
     const double r2 = radius * radius;
+    // The squared gaps to the cells along x at offsets -reach .. reach from x's own, once: a
+    // row then keeps the cells whose gap leaves room within the radius, counted without a
+    // root or a division (the row's ends by the half-width, sqrt(r2 - g2), cost a chain of
+    // them per row).
+    constexpr int max_reach = 8;
+    const int rx = std::min(reach[0], max_reach);
+    double gx2[2 * max_reach + 1];
+    for (int d = -rx; d <= rx; ++d) {
+        const double g = gap(0, c[0] + d);
+        gx2[d + max_reach] = g * g;
+    }
     const int k_lo = std::max(forward ? c[2] : c[2] - reach[2], 0);
     const int k_hi = std::min(c[2] + reach[2], dims_[2] - 1);
     for (int k = k_lo; k <= k_hi; ++k) {
@@ -196,8 +207,21 @@ void CellGrid::for_each_run_near(const Vec3& x, double radius, bool forward, F&&
             const double gy = gap(1, j), g2 = gy * gy + gz2;
             if (g2 >= r2) continue;
             // Along the row, the cells within the half-width the other two gaps leave.
-            const double w = std::sqrt(r2 - g2) + 1e-9 * cell_size_[0];
-            const int i_lo = cell_coord(x.x - w, 0), i_hi = cell_coord(x.x + w, 0);
+            int i_lo, i_hi;
+            if (reach[0] <= max_reach) {
+                const double room = r2 - g2;
+                int left = 0, right = 0;  // cells at each end whose gap alone is too far
+                for (int d = 1; d <= rx; ++d) {
+                    left += gx2[max_reach - d] >= room;
+                    right += gx2[max_reach + d] >= room;
+                }
+                i_lo = std::max(c[0] - rx + left, 0);
+                i_hi = std::min(c[0] + rx - right, dims_[0] - 1);
+            } else {
+                const double w = std::sqrt(r2 - g2) + 1e-9 * cell_size_[0];
+                i_lo = cell_coord(x.x - w, 0);
+                i_hi = cell_coord(x.x + w, 0);
+            }
             f(cell_start_[linear(i_lo, j, k)], cell_start_[linear(i_hi, j, k) + 1]);
         }
     }

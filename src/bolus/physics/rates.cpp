@@ -293,8 +293,8 @@ inline void wall_artificial_viscosity_terms(const Vec3 v_i, double rho_i, double
 // loop reads them as contiguous vectors instead of assembling each lane from a scalar load.
 struct NeighbourBlock {
     static constexpr std::size_t size = PairBlock::size;
-    alignas(64) double x[size], y[size], z[size], vx[size], vy[size], vz[size], p_over_rho2[size],
-        rho[size];
+    alignas(64) double x[size], y[size], z[size], vx[size], vy[size], vz[size],
+        p_over_rho2[size], rho[size];
 };
 static_assert(offsetof(RateWorkspace::PairState, rho) == 7 * sizeof(double));
 
