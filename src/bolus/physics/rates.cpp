@@ -300,9 +300,9 @@ static_assert(offsetof(RateWorkspace::PairState, rho) == 7 * sizeof(double));
 
 inline void load_neighbours(const RateWorkspace::PairState* state, const std::uint32_t* jj,
                             std::size_t len, NeighbourBlock& b) {
-    double* const columns[8] = {b.x, b.y, b.z, b.vx, b.vy, b.vz, b.p_over_rho2, b.rho};
     std::size_t k = 0;
 #if defined(__AVX512F__)
+    double* const columns[8] = {b.x, b.y, b.z, b.vx, b.vy, b.vz, b.p_over_rho2, b.rho};
     // Eight neighbours at a time: each one's 64 bytes in one load, then an 8 x 8 transpose in
     // three rounds of two-input shuffles (GCC's vector extension; one vpermt2pd each). GCC 12
     // emits no gathers on this machine and builds a gathered lane from a scalar load and an
