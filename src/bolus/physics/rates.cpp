@@ -304,9 +304,10 @@ inline void load_neighbours(const RateWorkspace::PairState* state, const std::ui
 #if defined(__AVX512F__)
     double* const columns[8] = {b.x, b.y, b.z, b.vx, b.vy, b.vz, b.p_over_rho2, b.rho};
     // Eight neighbours at a time: each one's 64 bytes in one load, then an 8 x 8 transpose in
-    // three rounds of two-input shuffles (GCC's vector extension; one vpermt2pd each). GCC 12
-    // emits no gathers on this machine and builds a gathered lane from a scalar load and an
-    // insert: for eight values a pair this is about a third faster (docs/performance.md).
+    // three rounds of two-input shuffles (GCC's vector extension; each one permute, unpack or
+    // lane shuffle instruction). GCC 12 emits no gathers on this machine and builds a gathered
+    // lane from a scalar load and an insert: for eight values a pair this takes about 30 % less
+    // time in a scratch driver (docs/performance.md).
     using V = double __attribute__((vector_size(64)));
     using I = long long __attribute__((vector_size(64)));
     auto row = [&](std::size_t q) {
