@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -631,4 +632,99 @@ TEST(Rates, FluidArtificialViscosityActsOnApproachingPairsOnly) {
     Vec3 total{};
     for (std::size_t i = 0; i < a.size(); ++i) total += c.m[i] * a[i];
     EXPECT_LT(norm(total), 1e-12 * c.m[centre] * std::abs(a[centre].x));
+}
+
+// The bonds apart (physics/bonded_pairs.hpp: the pairs within each solid body from full lists,
+// eight at a time, from each side) against the half-list pass that takes every pair once: the
+// same rates to round-off. A jittered cloud of three solid bodies of two materials (two sound
+// speeds) and some fluid, random pressures and deviatoric stresses (so that some particles are
+// tensile and carry Gray's R), some particles broken (D = 1, their pairs only push) and some
+// damaged, under every option the bond pass carries, for both kernels.
+TEST(Rates, BondsApartMatchTheHalfListPass) {
+    const Cloud c = random_cloud(512, 17);
+    const std::size_t n = c.x.size();
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<std::int32_t> material(n), body(n), group(n);
+    std::vector<double> pressure(n), damage(n);
+    std::vector<Mat3> deviatoric(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        body[i] = static_cast<std::int32_t>(c.x[i].x < 0.03 ? 0 : c.x[i].x < 0.05 ? 1 : 2);
+        material[i] = c.x[i].y > 0.06 ? -1 : body[i] == 2 ? 1 : 0;  // y > 0.06: fluid
+        group[i] = material[i] >= 0 ? body[i] : -1;
+        pressure[i] = 1e4 * u(rng);
+        damage[i] = u(rng) > 0.9 ? 1.0 : u(rng) > 0.5 ? 0.5 : 0.0;
+        Mat3 S;
+        for (int a = 0; a < 3; ++a)
+            for (int b = a; b < 3; ++b) S(a, b) = S(b, a) = material[i] >= 0 ? 3e4 * u(rng) : 0;
+        const double mean = (S(0, 0) + S(1, 1) + S(2, 2)) / 3;
+        for (int a = 0; a < 3; ++a) S(a, a) -= mean;
+        deviatoric[i] = S;
+    }
+    const SolidView sv{material, body, deviatoric, damage, {{50.0, 1e6}, {80.0, 2e6}}, {}, {}};
+    const CloudLists l = lists_without_walls(c.x, 0.013);
+    NeighbourLists within, across;
+    NeighbourLists::split_by_group(l.pairs, group, within, across);
+    ASSERT_GT(within.pair_count(), across.pair_count());
+    ASSERT_GT(across.pair_count(), 0u);
+
+    struct Option {
+        const char* name;
+        void (*set)(RateSettings&);
+    };
+    const Option options[] = {
+        {"plain", [](RateSettings&) {}},
+        {"gradient correction off", [](RateSettings& s) { s.gradient_correction = false; }},
+        {"shepard stress", [](RateSettings& s) { s.shepard_stress = true; }},
+        {"torque-free stress", [](RateSettings& s) { s.torque_free_stress = true; }},
+        {"smoothed artificial stress",
+         [](RateSettings& s) { s.artificial_stress.smoothed = true; }},
+        {"tension-free separation", [](RateSettings& s) { s.tension_free_separation = true; }},
+    };
+    for (KernelKind k : {KernelKind::cubic_spline, KernelKind::wendland_c2})
+        for (const Option& option : options) {
+            RateSettings s = lattice_solid_settings();
+            s.kernel = k;
+            s.artificial_stress.coefficient = 0.3;
+            s.gradient_correction = true;
+            option.set(s);
+            ASSERT_TRUE(bonds_apart(s));
+            auto evaluate = [&](SplitPairs split) {
+                SolidRates out{std::vector<Vec3>(n), std::vector<double>(n), std::vector<Mat3>(n),
+                               std::vector<Vec3>(n)};
+                Rates r{out.a, out.drho, out.drift, out.dS, {}, {}, {}, {}};
+                RateWorkspace work;
+                evaluate_rates({c.x, c.v, c.rho, pressure, c.m, c.mu, c.rho0}, sv, l.pairs,
+                               WallView{}, l.wall_pairs, s, r, work, split);
+                out.heating = r.artificial_viscosity_heating;
+                return out;
+            };
+            const SolidRates half = evaluate({});
+            const SolidRates apart = evaluate({&within, &across});
+            double a_scale = 0, drho_scale = 0, dS_scale = 0;
+            for (std::size_t i = 0; i < n; ++i) {
+                a_scale = std::max(a_scale, norm(half.a[i]));
+                drho_scale = std::max(drho_scale, std::abs(half.drho[i]));
+                for (int x = 0; x < 3; ++x)
+                    for (int y = 0; y < 3; ++y)
+                        dS_scale = std::max(dS_scale, std::abs(half.dS[i](x, y)));
+            }
+            double a_worst = 0, drho_worst = 0, dS_worst = 0;
+            for (std::size_t i = 0; i < n; ++i) {
+                a_worst = std::max(a_worst, norm(apart.a[i] - half.a[i]) / a_scale);
+                drho_worst =
+                    std::max(drho_worst, std::abs(apart.drho[i] - half.drho[i]) / drho_scale);
+                for (int x = 0; x < 3; ++x)
+                    for (int y = 0; y < 3; ++y)
+                        dS_worst = std::max(
+                            dS_worst, std::abs(apart.dS[i](x, y) - half.dS[i](x, y)) / dS_scale);
+            }
+            const std::string what = std::string(kernel_name(k)) + ", " + option.name;
+            EXPECT_LT(a_worst, 1e-12) << what;
+            EXPECT_LT(drho_worst, 1e-12) << what;
+            EXPECT_LT(dS_worst, 1e-12) << what;
+            EXPECT_NEAR(apart.heating, half.heating, 1e-12 * std::abs(half.heating)) << what;
+            EXPECT_GT(half.heating, 0) << what;
+            EXPECT_GT(a_scale, 0) << what;
+        }
 }

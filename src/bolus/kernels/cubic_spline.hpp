@@ -53,26 +53,29 @@ struct CubicSpline {
     }
     // value and gradient_factor for q < 2 (the caller has tested the support), as selects
     // that vectorise.
-    double value_branchless(double r) const {
-        const double q = r * inv_h;
-        const double t = 2 - q;
-        const double inner = sigma_over_h3 * (1 - 1.5 * q * q + 0.75 * q * q * q);
-        const double outer = sigma_over_h3 * 0.25 * t * t * t;
+    template <class T>  // double, or Lanes (core/lanes.hpp)
+    T value_branchless(T r) const {
+        const T q = r * inv_h;
+        const T t = 2 - q;
+        const T inner = sigma_over_h3 * (1 - 1.5 * q * q + 0.75 * q * q * q);
+        const T outer = sigma_over_h3 * 0.25 * t * t * t;
         return q < 1 ? inner : outer;
     }
-    double gradient_factor_branchless(double r) const {
-        const double q = r * inv_h;
-        const double t = 2 - q;
-        const double inner = sigma_over_h5 * (-3 + 2.25 * q);
-        const double outer = -sigma_over_h5 * 0.75 * t * t / q;
+    template <class T>
+    T gradient_factor_branchless(T r) const {
+        const T q = r * inv_h;
+        const T t = 2 - q;
+        const T inner = sigma_over_h5 * (-3 + 2.25 * q);
+        const T outer = -sigma_over_h5 * 0.75 * t * t / q;
         return q < 1 ? inner : outer;
     }
     // The same given 1 / r from the caller (no division here).
-    double gradient_factor_branchless(double r, double inv_r) const {
-        const double q = r * inv_h;
-        const double t = 2 - q;
-        const double inner = sigma_over_h5 * (-3 + 2.25 * q);
-        const double outer = -sigma_over_h4 * 0.75 * t * t * inv_r;
+    template <class T>
+    T gradient_factor_branchless(T r, T inv_r) const {
+        const T q = r * inv_h;
+        const T t = 2 - q;
+        const T inner = sigma_over_h5 * (-3 + 2.25 * q);
+        const T outer = -sigma_over_h4 * 0.75 * t * t * inv_r;
         return q < 1 ? inner : outer;
     }
 };

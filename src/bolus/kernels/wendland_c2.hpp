@@ -46,18 +46,21 @@ struct WendlandC2 {
     }
     // value and gradient_factor for q < 2 (the caller has tested the support), without a
     // branch.
-    double value_branchless(double r) const {
-        const double q = r * inv_h;
-        const double t = 1 - 0.5 * q;
+    template <class T>  // double, or Lanes (core/lanes.hpp)
+    T value_branchless(T r) const {
+        const T q = r * inv_h;
+        const T t = 1 - 0.5 * q;
         return sigma_over_h3 * t * t * t * t * (2 * q + 1);
     }
-    double gradient_factor_branchless(double r) const {
-        const double q = r * inv_h;
-        const double t = 1 - 0.5 * q;
+    template <class T>
+    T gradient_factor_branchless(T r) const {
+        const T q = r * inv_h;
+        const T t = 1 - 0.5 * q;
         return sigma_over_h5 * (-5 * t * t * t);
     }
     // The same (no division to share; the caller's 1 / r is not needed).
-    double gradient_factor_branchless(double r, double /*inv_r*/) const {
+    template <class T>
+    T gradient_factor_branchless(T r, T /*inv_r*/) const {
         return gradient_factor_branchless(r);
     }
 };

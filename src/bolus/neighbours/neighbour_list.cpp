@@ -183,6 +183,45 @@ void NeighbourLists::sort_each_list() {
     });
 }
 
+void NeighbourLists::split_by_group(const NeighbourLists& half, std::span<const std::int32_t> group,
+                                    NeighbourLists& within, NeighbourLists& across) {
+    const std::size_t n = half.offsets_.empty() ? 0 : half.offsets_.size() - 1;
+    auto same = [&](std::size_t i, std::uint32_t j) {
+        return group[i] >= 0 && group[i] == group[j];
+    };
+    within.offsets_.assign(n + 1, 0);
+    across.offsets_.assign(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i)  // counts, one past the particle
+        for (const std::uint32_t j : half.of(i)) {
+            if (same(i, j)) {
+                ++within.offsets_[i + 1];
+                ++within.offsets_[j + 1];
+            } else {
+                ++across.offsets_[i + 1];
+            }
+        }
+    for (std::size_t i = 0; i < n; ++i) {
+        within.offsets_[i + 1] += within.offsets_[i];
+        across.offsets_[i + 1] += across.offsets_[i];
+    }
+    within.indices_.resize(within.offsets_[n]);
+    across.indices_.resize(across.offsets_[n]);
+    std::vector<std::uint64_t> next(within.offsets_.begin(), within.offsets_.end() - 1);
+    // i ascending: a particle's partners before it arrive first, in ascending order, then its
+    // own half list's (all after it, ascending).
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uint64_t a = across.offsets_[i];
+        for (const std::uint32_t j : half.of(i)) {
+            if (same(i, j)) {
+                within.indices_[next[i]++] = j;
+                within.indices_[next[j]++] = static_cast<std::uint32_t>(i);
+            } else {
+                across.indices_[a++] = j;
+            }
+        }
+    }
+}
+
 void NeighbourLists::build(std::span<const Vec3> points, const CellGrid& grid, double radius,
                            const PeriodicBox& box, bool half) {
     const double r2 = radius * radius;

@@ -149,6 +149,11 @@ class NeighbourLists {
     std::span<const std::uint32_t> indices() const { return indices_; }
     // The number of pairs listed for the particles before i (0 for lists never built).
     std::uint64_t listed_before(std::size_t i) const { return offsets_.empty() ? 0 : offsets_[i]; }
+    // From half lists, by a label per particle: the pairs of two particles with the same label
+    // (>= 0) into `within` as full lists (each pair in both particles' lists, in ascending
+    // order), every other pair into `across` as half lists.
+    static void split_by_group(const NeighbourLists& half, std::span<const std::int32_t> group,
+                               NeighbourLists& within, NeighbourLists& across);
     // Replaces every listed index j by map[j] (renumbering the listed set).
     void remap(std::span<const std::uint32_t> map) {
         for (std::uint32_t& j : indices_) j = map[j];

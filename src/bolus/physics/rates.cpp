@@ -6,8 +6,10 @@
 #include <cstddef>
 #include <cstring>
 
+#include "bolus/core/lanes.hpp"
 #include "bolus/core/parallel.hpp"
 #include "bolus/geometry/closest_point.hpp"
+#include "bolus/physics/bonded_pairs.hpp"
 #include "bolus/physics/fluid_pair.hpp"
 #include "bolus/physics/solid/damage.hpp"
 #include "bolus/physics/solid/elastic.hpp"
@@ -27,12 +29,13 @@ void prepare_solid_state(const ParticleView& p, const SolidView& sv, const RateS
                          std::vector<RateWorkspace::SolidState>& out,
                          std::vector<SymTensor3>& artificial) {
     out.resize(p.position.size());
-    artificial.resize(p.position.size());
+    artificial.resize(p.position.size() + 2);  // readable 64 bytes from each (bonded_pairs.hpp)
     parallel_for(out.size(), [&](std::size_t i) {
         const double rho = p.density[i], inv_rho2 = 1 / (rho * rho);
         RateWorkspace::SolidState st{};
         artificial[i] = SymTensor3{};
         st.volume = p.mass[i] / rho;
+        st.mass = p.mass[i];
         st.shepard_scale = 1;
         const std::int32_t mat = sv.material[i];
         if (mat < 0) {
@@ -303,37 +306,11 @@ inline void load_neighbours(const RateWorkspace::PairState* state, const std::ui
     std::size_t k = 0;
 #if defined(__AVX512F__)
     double* const columns[8] = {b.x, b.y, b.z, b.vx, b.vy, b.vz, b.p_over_rho2, b.rho};
-    // Eight neighbours at a time: each one's 64 bytes in one load, then an 8 x 8 transpose in
-    // three rounds of two-input shuffles (GCC's vector extension; each one permute, unpack or
-    // lane shuffle instruction). GCC 12 emits no gathers on this machine and builds a gathered
-    // lane from a scalar load and an insert: for eight values a pair this takes about 30 % less
-    // time in a scratch driver (docs/performance.md).
-    using V = double __attribute__((vector_size(64)));
-    using I = long long __attribute__((vector_size(64)));
-    auto row = [&](std::size_t q) {
-        V v;
-        std::memcpy(&v, &state[jj[q]], sizeof v);
-        return v;
-    };
+    // Eight neighbours at a time: each one's 64 bytes in one load, then a transpose (lanes.hpp).
     for (; k + 8 <= len; k += 8) {
-        const V r0 = row(k), r1 = row(k + 1), r2 = row(k + 2), r3 = row(k + 3), r4 = row(k + 4),
-                r5 = row(k + 5), r6 = row(k + 6), r7 = row(k + 7);
-        constexpr I even{0, 8, 2, 10, 4, 12, 6, 14}, odd{1, 9, 3, 11, 5, 13, 7, 15};
-        const V a0 = __builtin_shuffle(r0, r1, even), a1 = __builtin_shuffle(r0, r1, odd),
-                a2 = __builtin_shuffle(r2, r3, even), a3 = __builtin_shuffle(r2, r3, odd),
-                a4 = __builtin_shuffle(r4, r5, even), a5 = __builtin_shuffle(r4, r5, odd),
-                a6 = __builtin_shuffle(r6, r7, even), a7 = __builtin_shuffle(r6, r7, odd);
-        constexpr I pairs_lo{0, 1, 8, 9, 4, 5, 12, 13}, pairs_hi{2, 3, 10, 11, 6, 7, 14, 15};
-        const V b0 = __builtin_shuffle(a0, a2, pairs_lo), b2 = __builtin_shuffle(a0, a2, pairs_hi),
-                b1 = __builtin_shuffle(a1, a3, pairs_lo), b3 = __builtin_shuffle(a1, a3, pairs_hi),
-                b4 = __builtin_shuffle(a4, a6, pairs_lo), b6 = __builtin_shuffle(a4, a6, pairs_hi),
-                b5 = __builtin_shuffle(a5, a7, pairs_lo), b7 = __builtin_shuffle(a5, a7, pairs_hi);
-        constexpr I quads_lo{0, 1, 2, 3, 8, 9, 10, 11}, quads_hi{4, 5, 6, 7, 12, 13, 14, 15};
-        const V c[8] = {__builtin_shuffle(b0, b4, quads_lo), __builtin_shuffle(b1, b5, quads_lo),
-                        __builtin_shuffle(b2, b6, quads_lo), __builtin_shuffle(b3, b7, quads_lo),
-                        __builtin_shuffle(b0, b4, quads_hi), __builtin_shuffle(b1, b5, quads_hi),
-                        __builtin_shuffle(b2, b6, quads_hi), __builtin_shuffle(b3, b7, quads_hi)};
-        for (int f = 0; f < 8; ++f) std::memcpy(columns[f] + k, &c[f], sizeof c[f]);
+        Lanes m[lane_count];
+        load_transposed(state, sizeof *state, jj + k, m);
+        for (int f = 0; f < 8; ++f) std::memcpy(columns[f] + k, &m[f], sizeof m[f]);
     }
 #endif
 #pragma omp simd
@@ -440,7 +417,11 @@ inline void fluid_pairs_blocked(const K kern, const RateWorkspace::PairState si,
 template <SmoothingKernel K, bool Periodic, bool Diffusion, bool Xsph, bool Solids>
 void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
               const NeighbourLists& pairs, const WallView& w, const NeighbourLists& wall_pairs,
-              const RateSettings& s, Rates& out, RateWorkspace& work) {
+              const RateSettings& s, Rates& out, RateWorkspace& work, SplitPairs split) {
+    // With the bonds apart, this pass takes only the pairs across bodies and phases; the bonds
+    // are summed where the thread buffers are added (bonded_pairs.hpp).
+    const bool apart = Solids && split.within != nullptr;
+    const NeighbourLists& half = apart ? *split.across : pairs;
     const double support2 = kernel.support() * kernel.support();
     const double eta2 = viscous_eta2(s.h);
     const double xi = s.cleary_xi > 0 ? s.cleary_xi : K::cleary_xi;
@@ -566,11 +547,14 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         RateWorkspace::Accumulator& acc = sums[tid];
         acc.sum.assign(n, {});
         if constexpr (Xsph) acc.drift.assign(n, Vec3{});
-        if constexpr (Solids) acc.velocity_gradient.assign(n, Mat3{});
+        // Only bonds add to the velocity gradient and its moment.
         if constexpr (Solids)
-            if (correct_gradient) acc.gradient_moment.assign(n, SymTensor3{});
+            if (!apart) acc.velocity_gradient.assign(n, Mat3{});
+        if constexpr (Solids)
+            if (correct_gradient && !apart) acc.gradient_moment.assign(n, SymTensor3{});
         Mat3* const grad = acc.velocity_gradient.data();
         SymTensor3* const moment = acc.gradient_moment.data();
+        Mat3 no_grad;
         SymTensor3 no_moment;
         acc.force.assign(w.body_count, Vec3{});
         acc.torque.assign(w.body_count, Vec3{});
@@ -588,7 +572,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         constexpr double wall_pair_cost = 4.5;
         const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
         auto cost_before = [&](std::size_t i) {
-            return static_cast<double>(pairs.listed_before(i)) +
+            return static_cast<double>(half.listed_before(i)) +
                    wall_pair_cost * static_cast<double>(wall_pairs.listed_before(i)) +
                    static_cast<double>(i);
         };
@@ -610,16 +594,16 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 // The plain fluid (eqs. 1-2): the pair arithmetic in blocks that vectorise
                 // (sqrt and divisions across SIMD lanes), then the scatter to j.
                 if (plain_pairs)
-                    fluid_pairs_blocked<Periodic, true>(kern, si, pairs.of(i), state.data(), s.box,
+                    fluid_pairs_blocked<Periodic, true>(kern, si, half.of(i), state.data(), s.box,
                                                         cutoff2, eta2, xi, h, s.sound_speed,
                                                         fluid_av, a_i, drho_i, sum);
                 else
-                    fluid_pairs_blocked<Periodic, false>(kern, si, pairs.of(i), state.data(), s.box,
+                    fluid_pairs_blocked<Periodic, false>(kern, si, half.of(i), state.data(), s.box,
                                                          cutoff2, eta2, xi, h, s.sound_speed,
                                                          fluid_av, a_i, drho_i, sum);
             } else {
                 // The kernel terms of a block of pairs first (vectorised), then the pairs.
-                std::span<const std::uint32_t> list = pairs.of(i);
+                std::span<const std::uint32_t> list = half.of(i);
                 if constexpr (Solids)
                     if (total_lagrangian) {
                         // Bonds in total Lagrangian form are summed apart (SolidView): only the
@@ -679,8 +663,9 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                             if (!(ti.fluid & tj.fluid)) {
                                 solid_pair(ti, tj, si, sj, static_cast<std::uint32_t>(i), j, r, r2,
                                            F, W, vij, v_dot_r, a_i, sum[j].acceleration, grad_i,
-                                           grad[j], moment_i,
-                                           correct_gradient ? moment[j] : no_moment, acc.heating);
+                                           apart ? no_grad : grad[j], moment_i,
+                                           correct_gradient && !apart ? moment[j] : no_moment,
+                                           acc.heating);
                                 if constexpr (Xsph) {
                                     // XSPH within a body (Monaghan 1989; Gray et al. 2001).
                                     if (solid_xsph > 0 && bonded(ti, tj)) {
@@ -830,16 +815,44 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
             acc.penalty_stiffness = std::max(acc.penalty_stiffness, stiffness_i);
             sum[i].acceleration += a_i;
             sum[i].density_rate += drho_i;
-            if constexpr (Solids) {
-                grad[i] += grad_i;
-                if (correct_gradient) moment[i] += moment_i;
-            }
+            if constexpr (Solids)
+                if (!apart) {
+                    grad[i] += grad_i;
+                    if (correct_gradient) moment[i] += moment_i;
+                }
             if constexpr (Xsph) acc.drift[i] += drift_i;
         }
     }
 
-    // Add the thread buffers in thread order.
-    parallel_for(n, [&](std::size_t i) {
+    // The bond pass's settings, and what this state holds that it must read.
+    BondSettings bond;
+    if (apart) {
+        constexpr double none = -1e300;
+        const auto [tensile, broken, c_max, minus_c_min] =
+            parallel_max_each<4>(n, {0.0, 0.0, none, none}, [&](std::size_t i) {
+                const RateWorkspace::SolidState& t = solid[i];
+                if (t.fluid) return std::array<double, 4>{0.0, 0.0, none, none};
+                return std::array<double, 4>{t.tensile ? 1.0 : 0.0, t.bond < 0 ? 1.0 : 0.0,
+                                             t.sound_speed, -t.sound_speed};
+            });
+        bond.cutoff2 = support2;
+        bond.eta2 = eta2;
+        bond.h = h;
+        bond.viscosity = av;
+        bond.artificial_stress = artificial_stress && tensile > 0;
+        bond.inverse_w_dx = inverse_w_dx;
+        bond.exponent = stress_exponent;
+        bond.uniform_sound_speed = c_max == -minus_c_min;
+        bond.any_broken = broken > 0;
+        bond.shepard_stress = shepard_stress;
+        bond.torque_free = torque_free;
+        bond.gradient_correction = correct_gradient;
+        bond.tension_free_separation = tension_free_separation;
+        work.bond_heating.assign(n, 0.0);
+    }
+
+    // Add the thread buffers in thread order (and with the bonds apart, each particle's bonds).
+    auto combine = [&](std::size_t i) {
         Vec3 a = s.gravity;
         double d = 0;
         Vec3 drift{};
@@ -860,6 +873,14 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                     g = sv.bond_velocity_gradient[i];
                     out.acceleration[i] += sv.bond_acceleration[i];
                     out.density_rate[i] -= p.density[i] * (g(0, 0) + g(1, 1) + g(2, 2));
+                } else if (apart) {
+                    const BondSums b = bond_sums(kernel, i, split.within->of(i), state.data(),
+                                                 solid, artificial, p.rest_density[i], bond);
+                    out.acceleration[i] += b.acceleration;
+                    out.density_rate[i] += b.density_rate;
+                    work.bond_heating[i] = b.heating;
+                    g = correct_gradient ? corrected_gradient(b.velocity_gradient, b.moment)
+                                         : b.velocity_gradient;
                 } else {
                     for (int t = 0; t < threads; ++t) g += sums[t].velocity_gradient[i];
                     if (correct_gradient) {
@@ -875,7 +896,11 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
             }
         }
         if constexpr (Xsph) out.xsph_drift[i] = drift;
-    });
+    };
+    if (apart)  // a particle's bonds cost as many as it has: handed out as threads free up
+        parallel_for_dynamic(n, 256, combine);
+    else
+        parallel_for(n, combine);
     out.wall_force.assign(w.body_count, Vec3{});
     out.wall_torque.assign(w.body_count, Vec3{});
     out.wall_contacts.assign(w.body_count, 0.0);
@@ -885,6 +910,8 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         out.penalty_stiffness = std::max(out.penalty_stiffness, sums[t].penalty_stiffness);
     out.artificial_viscosity_heating = 0;
     for (int t = 0; t < threads; ++t) out.artificial_viscosity_heating += sums[t].heating;
+    if (apart)
+        for (const double q : work.bond_heating) out.artificial_viscosity_heating += q;
     for (int t = 0; t < threads; ++t)
         for (std::size_t b = 0; b < w.body_count; ++b) {
             out.wall_force[b] += sums[t].force[b];
@@ -913,11 +940,12 @@ void dispatch(const K& kernel, Flags f, auto&&... args) {
 void evaluate_rates(const ParticleView& particles, const SolidView& solids,
                     const NeighbourLists& pairs, const WallView& walls,
                     const NeighbourLists& wall_pairs, const RateSettings& settings, Rates& rates,
-                    RateWorkspace& work) {
+                    RateWorkspace& work, SplitPairs split) {
     const Flags flags{settings.box.any(), settings.density_diffusion > 0,
                       settings.xsph > 0 || (settings.solid_xsph > 0 && solids.any()), solids.any()};
     visit_kernel(settings.kernel, settings.h, [&](const auto kernel) {
-        dispatch(kernel, flags, particles, solids, pairs, walls, wall_pairs, settings, rates, work);
+        dispatch(kernel, flags, particles, solids, pairs, walls, wall_pairs, settings, rates, work,
+                 split);
     });
 }
 

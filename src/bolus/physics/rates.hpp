@@ -129,18 +129,23 @@ struct RateWorkspace {
         Vec3 x, v;
         double p_over_rho2, rho, m, mu;
     };
-    // What a pair needs of a particle's solid state (all particles when there are solids).
-    struct SolidState {
+    // What a pair needs of a particle's solid state (all particles when there are solids), in
+    // two 64-byte lines that the bond pass (bonded_pairs.hpp) loads whole: the first what every
+    // bond reads, the second what bonds read only where the sound speeds differ, a particle is
+    // broken, or with shepard_stress or torque_free_stress.
+    struct alignas(64) SolidState {
         SymTensor3 stress;  // sigma / rho^2, tension of damaged particles removed
-        double contact;     // P+ / rho^2 for solids, P / rho^2 for fluid: unbonded pairs
+        double volume;      // m / rho
+        double mass;
         double sound_speed;
-        double volume;         // m / rho
+        double bond;           // body of an intact solid particle; -1 fluid, -2 broken
         double shepard_scale;  // 1 / sum_b V_b W_ab over bonded b and itself, or 1
         Vec3 spin;             // k: its stress's antisymmetric part (torque_free_stress.hpp)
-        std::int32_t bond;     // body of an intact solid particle; -1 fluid, -2 broken
+        double contact;        // P+ / rho^2 for solids, P / rho^2 for fluid: unbonded pairs
         std::int16_t fluid;    // 1 for fluid
         std::int16_t tensile;  // 1 when its artificial stress is not zero
     };
+    static_assert(sizeof(SolidState) == 128);
     // One thread's sums of the symmetric pair terms.
     struct Accumulator {
         std::vector<Mat3> velocity_gradient;      // solids
@@ -168,16 +173,35 @@ struct RateWorkspace {
         double weight = 0;
     };
     std::vector<std::vector<NeighbourhoodSums>> neighbourhood_sums;  // per thread
+    std::vector<double> bond_heating;  // each particle's share of the heating, with SplitPairs
     std::vector<Accumulator> sums;
 };
+
+// The pairs within each solid body apart from the others (NeighbourLists::split_by_group with
+// the body of each solid particle, -1 for fluid): `within` full lists, summed from each side by
+// bonded_pairs.hpp, `across` half lists of every other pair. Only where bonds_apart(settings).
+struct SplitPairs {
+    const NeighbourLists* within = nullptr;
+    const NeighbourLists* across = nullptr;
+};
+
+// Whether evaluate_rates takes SplitPairs for these settings: not with total_lagrangian (whose
+// bonds are summed apart already), periodic axes, density diffusion or solid XSPH, which the
+// bond pass does not carry.
+inline bool bonds_apart(const RateSettings& s) {
+    return !s.total_lagrangian && !s.box.any() && s.density_diffusion == 0 && s.solid_xsph == 0;
+}
 
 // `pairs` are half lists (NeighbourLists::build with half = true): each pair once, its
 // contribution added to both particles (Newton's third law), so each pair costs one kernel
 // evaluation. Each thread sums into its own buffer and the buffers are added in thread order:
-// the result is the same for the same thread count.
+// the result is the same for the same thread count. With `split` (solids, bonds_apart), the
+// pairs within each body are summed from its `within` lists and the others from `across`;
+// `pairs` (all of them, as half lists) then serve only the bonded neighbourhood sums of
+// artificial_stress_smoothed, shepard_stress and torque_free_stress.
 void evaluate_rates(const ParticleView& particles, const SolidView& solids,
                     const NeighbourLists& pairs, const WallView& walls,
                     const NeighbourLists& wall_pairs, const RateSettings& settings, Rates& rates,
-                    RateWorkspace& work);
+                    RateWorkspace& work, SplitPairs split = {});
 
 }  // namespace bolus

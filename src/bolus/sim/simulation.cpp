@@ -492,6 +492,14 @@ void Simulation::rebuild_lists() {
     store_.permute(order);
     grid_.build(store_[f_.position], cell, box_);
     pairs_.build(store_[f_.position], grid_, radius, box_, /*half=*/true);
+    if (bonds_apart()) {  // the pairs within each solid body apart (physics/bonded_pairs.hpp)
+        const auto material = store_[f_.material];
+        const auto body = store_[f_.body];
+        body_group_.resize(material.size());
+        parallel_for(material.size(),
+                     [&](std::size_t i) { body_group_[i] = material[i] >= 0 ? body[i] : -1; });
+        NeighbourLists::split_by_group(pairs_, body_group_, bonds_within_, bonds_across_);
+    }
     const auto xs = store_[f_.position];
     position_at_build_.assign(xs.begin(), xs.end());
 
@@ -606,7 +614,8 @@ void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
         solid_view_.bond_velocity_gradient = total_lagrangian_.velocity_gradient();
     }
     evaluate_rates(view, solid_view_, pairs_, wall_view_, wall_pairs_, settings_, rates_,
-                   workspace_);
+                   workspace_,
+                   bonds_apart() ? SplitPairs{&bonds_within_, &bonds_across_} : SplitPairs{});
     if (total_lagrangian()) rates_.artificial_viscosity_heating += total_lagrangian_.heating();
     if (has_solids()) {
         // Clamped particles follow their clamp: the force on them is the clamp's load.
@@ -1012,7 +1021,9 @@ std::size_t Simulation::bytes_per_particle() const {
                           bytes(workspace_.state) + bytes(workspace_.solid) + bytes(half_stress_);
     for (const auto& a : workspace_.sums)
         scratch += bytes(a.sum) + bytes(a.drift) + bytes(a.velocity_gradient);
-    return store_.bytes_per_particle() + (scratch + pairs_.bytes() + wall_pairs_.bytes()) / n;
+    return store_.bytes_per_particle() + (scratch + pairs_.bytes() + wall_pairs_.bytes() +
+                                          bonds_within_.bytes() + bonds_across_.bytes()) /
+                                             n;
 }
 
 nlohmann::json Simulation::checkpoint_state() const {

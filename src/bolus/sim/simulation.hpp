@@ -196,6 +196,11 @@ class Simulation {
 
     CellGrid grid_, wall_grid_;
     NeighbourLists pairs_, wall_pairs_;
+    // With solids and bonds_apart(settings): pairs_ split into the pairs within each body (full
+    // lists) and the rest (half lists), by body_group_ (the body of a solid particle, -1 fluid).
+    bool bonds_apart() const { return has_solids() && bolus::bonds_apart(settings_); }
+    NeighbourLists bonds_within_, bonds_across_;
+    std::vector<std::int32_t> body_group_;
     std::vector<std::uint32_t> active_samples_;
     std::vector<Vec3> position_at_build_;
     bool rebuild_requested_ = true;

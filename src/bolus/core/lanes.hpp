@@ -1,0 +1,96 @@
+// Eight doubles in one SIMD register (GCC's vector extension): the lanes of the pair loops that
+// take eight neighbours at a time. The arithmetic operators, comparisons (which give a LaneBits
+// of -1 or 0 per lane) and `mask ? a : b` selects are GCC's own; this header adds what the
+// extension lacks: a broadcast, the square root, a sum across the lanes and the 8 x 8
+// transpose that turns eight neighbours' 64-byte records into one vector per field.
+//
+// GCC 12 on this machine (a Zen 4 EPYC, which it takes for znver3) emits no gather
+// instructions and builds a gathered lane from a scalar load and an insert; one 64-byte load
+// per neighbour and a transpose by shuffles takes about 30 % less time for eight values
+// (docs/performance.md). Without AVX-512 the same code compiles to pairs of 32-byte operations.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+namespace bolus {
+
+using Lanes = double __attribute__((vector_size(64)));
+using LaneBits = long long __attribute__((vector_size(64)));
+inline constexpr int lane_count = 8;
+
+// x in every lane.
+inline Lanes broadcast(double x) {
+    return Lanes{} + x;
+}
+
+// The 64 bytes at p as eight lanes (no alignment needed).
+inline Lanes load_lanes(const void* p) {
+    Lanes v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+
+inline Lanes lane_sqrt(Lanes x) {
+#if defined(__AVX512F__)
+    return _mm512_mask_sqrt_pd(x, 0xFF, x);  // the unmasked form trips -Wmaybe-uninitialized
+#else
+    for (int k = 0; k < lane_count; ++k) x[k] = std::sqrt(x[k]);
+    return x;
+#endif
+}
+
+// Whether any lane of a comparison's result is true.
+inline bool any(LaneBits m) {
+    for (int k = 1; k < lane_count; ++k) m[0] |= m[k];
+    return m[0] != 0;
+}
+
+// The sum of the eight lanes, always in the same order ((0 + 4) + (2 + 6)) + ((1 + 5) + (3 + 7)).
+inline double lane_sum(Lanes x) {
+    x += __builtin_shuffle(x, LaneBits{4, 5, 6, 7, 0, 1, 2, 3});
+    x += __builtin_shuffle(x, LaneBits{2, 3, 0, 1, 6, 7, 4, 5});
+    x += __builtin_shuffle(x, LaneBits{1, 0, 3, 2, 5, 4, 7, 6});
+    return x[0];
+}
+
+// Rows to columns in place: afterwards m[f][q] is the old m[q][f]. Three rounds of two-input
+// shuffles, each one permute, unpack or lane shuffle instruction with AVX-512.
+inline void transpose(Lanes (&m)[lane_count]) {
+    constexpr LaneBits even{0, 8, 2, 10, 4, 12, 6, 14}, odd{1, 9, 3, 11, 5, 13, 7, 15};
+    const Lanes a0 = __builtin_shuffle(m[0], m[1], even), a1 = __builtin_shuffle(m[0], m[1], odd),
+                a2 = __builtin_shuffle(m[2], m[3], even), a3 = __builtin_shuffle(m[2], m[3], odd),
+                a4 = __builtin_shuffle(m[4], m[5], even), a5 = __builtin_shuffle(m[4], m[5], odd),
+                a6 = __builtin_shuffle(m[6], m[7], even), a7 = __builtin_shuffle(m[6], m[7], odd);
+    constexpr LaneBits pairs_lo{0, 1, 8, 9, 4, 5, 12, 13}, pairs_hi{2, 3, 10, 11, 6, 7, 14, 15};
+    const Lanes b0 = __builtin_shuffle(a0, a2, pairs_lo), b2 = __builtin_shuffle(a0, a2, pairs_hi),
+                b1 = __builtin_shuffle(a1, a3, pairs_lo), b3 = __builtin_shuffle(a1, a3, pairs_hi),
+                b4 = __builtin_shuffle(a4, a6, pairs_lo), b6 = __builtin_shuffle(a4, a6, pairs_hi),
+                b5 = __builtin_shuffle(a5, a7, pairs_lo), b7 = __builtin_shuffle(a5, a7, pairs_hi);
+    constexpr LaneBits quads_lo{0, 1, 2, 3, 8, 9, 10, 11}, quads_hi{4, 5, 6, 7, 12, 13, 14, 15};
+    m[0] = __builtin_shuffle(b0, b4, quads_lo);
+    m[1] = __builtin_shuffle(b1, b5, quads_lo);
+    m[2] = __builtin_shuffle(b2, b6, quads_lo);
+    m[3] = __builtin_shuffle(b3, b7, quads_lo);
+    m[4] = __builtin_shuffle(b0, b4, quads_hi);
+    m[5] = __builtin_shuffle(b1, b5, quads_hi);
+    m[6] = __builtin_shuffle(b2, b6, quads_hi);
+    m[7] = __builtin_shuffle(b3, b7, quads_hi);
+}
+
+// The 64-byte records at base + index[q] * stride (bytes), q < 8, one vector per field:
+// m[f][q] is field f of record q.
+inline void load_transposed(const void* base, std::size_t stride, const std::uint32_t* index,
+                            Lanes (&m)[lane_count]) {
+    const char* const b = static_cast<const char*>(base);
+    for (int q = 0; q < lane_count; ++q) m[q] = load_lanes(b + index[q] * stride);
+    transpose(m);
+}
+
+}  // namespace bolus
