@@ -106,17 +106,49 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
     const Lanes r_min = broadcast(1e-9 * s.h);  // keeps 1 / r finite for coincident particles
     const Lanes zero{}, bond_i = broadcast(ti.bond);
     const LaneBits lane_index{0, 1, 2, 3, 4, 5, 6, 7};
-    // The sums, lane by lane, added across the lanes at the end.
+    // The sums, lane by lane, added across the lanes at the end: the force terms in the first
+    // loop over a chunk of the list, the velocity gradient and its moment from the products the
+    // first loop keeps, in a second (with all twenty sums in one loop they did not fit the
+    // registers, and a quarter of its instructions were spills).
     Lanes ax{}, ay{}, az{}, drho{}, heat{};
     Lanes g[3][3] = {};
     Lanes mxx{}, myy{}, mzz{}, mxy{}, mxz{}, myz{};
+    constexpr std::size_t chunk_blocks = 16;
+    struct Products {
+        Lanes wv[3], wr[3], r[3];  // w v_ab, w r_ab and r_ab, w = -V_b F
+    };
+    alignas(64) Products kept[chunk_blocks];
+    std::size_t blocks = 0;
+    auto add_gradients = [&] {
+        for (std::size_t k = 0; k < blocks; ++k) {
+            const Products& p = kept[k];
+            for (int x = 0; x < 3; ++x)
+                for (int y = 0; y < 3; ++y) g[x][y] += p.wv[x] * p.r[y];
+            if (s.gradient_correction) {
+                mxx += p.wr[0] * p.r[0];
+                myy += p.wr[1] * p.r[1];
+                mzz += p.wr[2] * p.r[2];
+                mxy += p.wr[0] * p.r[1];
+                mxz += p.wr[0] * p.r[2];
+                myz += p.wr[1] * p.r[2];
+            }
+        }
+        blocks = 0;
+    };
     for (std::size_t start = 0; start < list.size(); start += lane_count) {
         const std::size_t len = std::min<std::size_t>(lane_count, list.size() - start);
-        std::uint32_t jj[lane_count];
-        for (std::size_t q = 0; q < lane_count; ++q)
-            jj[q] =
-                q < len ? list[start + q] : static_cast<std::uint32_t>(i);  // i: a lane left out
-        Lanes a[lane_count], b[lane_count], c[lane_count] = {}, R[lane_count] = {};
+        std::uint32_t tail[lane_count];
+        const std::uint32_t* jj = list.data() + start;
+        if (len < lane_count) {
+            for (std::size_t q = 0; q < lane_count; ++q)
+                tail[q] = q < len ? jj[q] : static_cast<std::uint32_t>(i);  // i: a lane left out
+            jj = tail;
+        }
+        // c and R are read only under the flags that load them: GCC cannot tell, and zeroing
+        // them for its sake cost 15 % of the bench (one kilobyte of stores per eight pairs).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+        Lanes a[lane_count], b[lane_count], c[lane_count], R[lane_count];
         load_transposed(state, sizeof(PairState), jj, a);   // x, v, P / rho^2, rho
         load_transposed(solid, sizeof(SolidState), jj, b);  // sigma / rho^2, V, m
         if (second_line)                                    // c, bond, S^-1, k, contact
@@ -186,20 +218,14 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
         drho += m_j * continuity;
         heat += m_j * pi * continuity;
         const Lanes w = -(b[6] * F);  // -V_b F
-        const Lanes wv[3] = {w * vx, w * vy, w * vz};
-        const Lanes rr[3] = {rx, ry, rz};
-        for (int x = 0; x < 3; ++x)
-            for (int y = 0; y < 3; ++y) g[x][y] += wv[x] * rr[y];
-        if (s.gradient_correction) {
-            const Lanes wx = w * rx, wy = w * ry, wz = w * rz;
-            mxx += wx * rx;
-            myy += wy * ry;
-            mzz += wz * rz;
-            mxy += wx * ry;
-            mxz += wx * rz;
-            myz += wy * rz;
-        }
+        Products& p = kept[blocks];
+        p.wv[0] = w * vx, p.wv[1] = w * vy, p.wv[2] = w * vz;
+        p.wr[0] = w * rx, p.wr[1] = w * ry, p.wr[2] = w * rz;
+        p.r[0] = rx, p.r[1] = ry, p.r[2] = rz;
+        if (++blocks == chunk_blocks) add_gradients();
     }
+#pragma GCC diagnostic pop
+    add_gradients();
     out.acceleration += Vec3{lane_sum(ax), lane_sum(ay), lane_sum(az)};
     out.density_rate += lane_sum(drho);
     out.heating += 0.5 * si.m * lane_sum(heat);
