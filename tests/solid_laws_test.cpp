@@ -166,6 +166,50 @@ TEST(SymTensor3, PrincipalOfRotatedDiagonalAndDegenerate) {
     }
 }
 
+// positive_part() (from the principal values and a spectral projector, no axes) against the
+// tensile part built from principal()'s axes: random tensors of every sign pattern and several
+// magnitudes, and the cases where the projector's values nearly coincide or the positive part
+// is tiny: uniaxial tension (two zero values), two equal positive values, a double root on
+// either side of zero, a positive value 1e-9 of the tensor's size, and values a round-off
+// apart. Random tensors within 1e-11 of the tensor's size; where two values nearly coincide the
+// closed form's angle loses half its digits, and a pair on either side of zero (uniaxial tension)
+// is then split by about 1e-8 of the size, which the positive part inherits: 1e-7 there.
+TEST(SymTensor3, PositivePartMatchesThePrincipalFrame) {
+    auto reference = [](const SymTensor3& t) {
+        Principal p = principal(t);
+        for (double& v : p.value) v = std::max(v, 0.0);
+        return from_principal(p.value, p.axis);
+    };
+    auto check = [&](const SymTensor3& t, double tolerance, const char* what) {
+        const SymTensor3 got = positive_part(t), want = reference(t);
+        EXPECT_LE(frob(got - want), tolerance * frob(t)) << what;
+        const auto values = principal_values(t);
+        const Principal p = principal(t);
+        for (int k = 0; k < 3; ++k)
+            EXPECT_NEAR(values[k], p.value[2 - k], tolerance * frob(t)) << what;
+    };
+    std::mt19937_64 rng(7);
+    for (const double scale : {1e-6, 1.0, 1e9})
+        for (int n = 0; n < 2000; ++n) check(random_tensor(rng, scale), 1e-11, "random");
+    const Mat3 r = rotation_about_axis(normalized(Vec3{0.3, -1, 2}), 1.1);
+    const double eps = 1e-16;
+    const SymTensor3 cases[][1] = {{rotate(r, SymTensor3{2, 0, 0, 0, 0, 0})},
+                                   {rotate(r, SymTensor3{2, 2, -1, 0, 0, 0})},
+                                   {rotate(r, SymTensor3{3, -1, -1, 0, 0, 0})},
+                                   {rotate(r, SymTensor3{1, 1, -3, 0, 0, 0})},
+                                   {rotate(r, SymTensor3{1e-9, -1, -2, 0, 0, 0})},
+                                   {rotate(r, SymTensor3{1e-9, 1e-9, -2, 0, 0, 0})},
+                                   {rotate(r, SymTensor3{1, 1 + eps, -1, 0, 0, 0})},
+                                   {rotate(r, SymTensor3{1, -1, -1 - eps, 0, 0, 0})},
+                                   {rotate(r, SymTensor3{5, 3, 1, 0, 0, 0})},
+                                   {rotate(r, SymTensor3{-5, -3, -1, 0, 0, 0})},
+                                   {SymTensor3{0, 0, 0, 1, 0, 0}},
+                                   {SymTensor3::diagonal(2.0)},
+                                   {SymTensor3{}}};
+    for (const auto& c : cases) check(c[0], 1e-7, "special");
+    EXPECT_EQ(positive_part(SymTensor3{}), SymTensor3{});
+}
+
 // ---------------------------------------------------------------------------------------------
 // Elasticity
 

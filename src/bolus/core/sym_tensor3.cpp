@@ -2,6 +2,10 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
 namespace bolus {
 
 Principal principal(const SymTensor3& t) {
@@ -27,6 +31,48 @@ SymTensor3 from_principal(const std::array<double, 3>& value, const std::array<V
                         s * n.x * n.y, s * n.x * n.z, s * n.y * n.z};
     }
     return r;
+}
+
+std::array<double, 3> principal_values(const SymTensor3& t) {
+    const double q = (t.xx + t.yy + t.zz) / 3;
+    const double dx = t.xx - q, dy = t.yy - q, dz = t.zz - q;
+    const double off = t.xy * t.xy + t.xz * t.xz + t.yz * t.yz;
+    const double p2 = (dx * dx + dy * dy + dz * dz + 2 * off) / 6;
+    if (p2 <= 0) return {q, q, q};
+    const double p = std::sqrt(p2);
+    // det(T - q I) / (2 p^3) = cos(3 phi). Where two values nearly coincide (cos(3 phi) near
+    // +-1) acos loses half the digits of phi, but the pair's sum and product, which is all that
+    // positive_part uses of them, stay accurate.
+    const double det = dx * (dy * dz - t.yz * t.yz) - t.xy * (t.xy * dz - t.yz * t.xz) +
+                       t.xz * (t.xy * t.yz - dy * t.xz);
+    const double phi = std::acos(std::clamp(det / (2 * p2 * p), -1.0, 1.0)) / 3;
+    const double l1 = q + 2 * p * std::cos(phi);
+    const double l3 = q + 2 * p * std::cos(phi + 2 * std::numbers::pi / 3);
+    return {l1, 3 * q - l1 - l3, l3};
+}
+
+namespace {
+// (T - a I)(T - b I) = T^2 - (a + b) T + a b I.
+SymTensor3 projector_numerator(const SymTensor3& t, double a, double b) {
+    const SymTensor3 t2{
+        t.xx * t.xx + t.xy * t.xy + t.xz * t.xz, t.xy * t.xy + t.yy * t.yy + t.yz * t.yz,
+        t.xz * t.xz + t.yz * t.yz + t.zz * t.zz, t.xx * t.xy + t.xy * t.yy + t.xz * t.yz,
+        t.xx * t.xz + t.xy * t.yz + t.xz * t.zz, t.xy * t.xz + t.yy * t.yz + t.yz * t.zz};
+    return t2 - (a + b) * t + SymTensor3::diagonal(a * b);
+}
+}  // namespace
+
+SymTensor3 positive_part(const SymTensor3& t) {
+    const auto [l1, l2, l3] = principal_values(t);
+    if (l1 <= 0) return {};
+    if (l3 > 0) return t;
+    if (l1 < 1e-6 * std::max(l1, -l3)) {
+        Principal p = principal(t);
+        for (double& v : p.value) v = std::max(v, 0.0);
+        return from_principal(p.value, p.axis);
+    }
+    if (l2 <= 0) return (l1 / ((l1 - l2) * (l1 - l3))) * projector_numerator(t, l2, l3);
+    return t - (l3 / ((l3 - l1) * (l3 - l2))) * projector_numerator(t, l1, l2);
 }
 
 }  // namespace bolus

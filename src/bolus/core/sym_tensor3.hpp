@@ -112,4 +112,19 @@ Principal principal(const SymTensor3& t);
 // sum_k f(value_k) axis_k axis_k^T: a tensor function applied through the principal frame.
 SymTensor3 from_principal(const std::array<double, 3>& value, const std::array<Vec3, 3>& axis);
 
+// The principal values, descending (lambda_1 >= lambda_2 >= lambda_3), in closed form (Smith
+// 1961).
+std::array<double, 3> principal_values(const SymTensor3& t);
+
+// The tensile (positive) part of T, sum over lambda_k > 0 of lambda_k n_k (x) n_k, without its
+// axes: T itself where every value is positive; else through the spectral projector of the
+// value set apart, P_k = (T - lambda_l I)(T - lambda_m I) / ((lambda_k - lambda_l)(lambda_k -
+// lambda_m)): lambda_1 P_1 where only lambda_1 is positive, T - lambda_3 P_3 where only
+// lambda_3 is not. The values on the two sides of zero are never closer than lambda_1, so the
+// division's error is at most about 1e-16 |T|^2 / lambda_1; where lambda_1 is below 1e-6 |T|
+// (and that bound no longer small) the axes are taken from principal(). About a third of the
+// time of principal() and from_principal() (the artificial stress and the damaged stress of
+// every tensile particle, every step).
+SymTensor3 positive_part(const SymTensor3& t);
+
 }  // namespace bolus

@@ -833,7 +833,7 @@ void Simulation::update_plasticity_and_damage(double dt) {
                 active[i] = 0;
                 return;
             }
-            const double strain = effective_tensile_strain(principal(sigma).value[2],
+            const double strain = effective_tensile_strain(principal_values(sigma)[0],
                                                            m.bulk_modulus, m.shear_modulus);
             const auto pid = static_cast<std::uint32_t>(id[i]);
             active[i] = flaws_.active(pid, strain);
@@ -861,8 +861,9 @@ Simulation::FragmentReport Simulation::update_derived_fields() {
         }
         const SymTensor3 s = symmetric_part(S[i]);
         vm[i] = von_mises(s);
-        const Principal p = principal(damaged_stress(total_stress(pressure[i], s), damage[i]));
-        principal_stress[i] = Vec3{p.value[0], p.value[1], p.value[2]};
+        const auto value =
+            principal_values(damaged_stress(total_stress(pressure[i], s), damage[i]));
+        principal_stress[i] = Vec3{value[2], value[1], value[0]};  // ascending
     });
     // Fragments over the current lists (built with radius support + skin, re-checked).
     std::vector<std::uint8_t> is_solid(n);

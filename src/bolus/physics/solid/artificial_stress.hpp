@@ -24,9 +24,7 @@ struct ArtificialStress {
 // R_a from sigma_a / rho_a^2.
 inline SymTensor3 artificial_stress(const SymTensor3& stress_over_rho2, double coefficient) {
     if (coefficient == 0 || largest_eigenvalue_bound(stress_over_rho2) <= 0) return {};
-    Principal p = principal(stress_over_rho2);
-    for (double& s : p.value) s = s > 0 ? -coefficient * s : 0.0;
-    return from_principal(p.value, p.axis);
+    return -coefficient * positive_part(stress_over_rho2);
 }
 
 // f_ab^n, with w = W(r_ab) and w_dx = W(dx).

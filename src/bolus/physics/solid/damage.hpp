@@ -64,10 +64,7 @@ inline double grow_damage(double damage, double strain, double alpha, double wei
 // sigma with its tensile principal part scaled by 1 - D.
 inline SymTensor3 damaged_stress(const SymTensor3& stress, double damage) {
     if (damage <= 0 || largest_eigenvalue_bound(stress) <= 0) return stress;
-    Principal p = principal(stress);
-    for (double& s : p.value)
-        if (s > 0) s *= 1 - damage;
-    return from_principal(p.value, p.axis);
+    return stress - damage * positive_part(stress);
 }
 
 }  // namespace bolus
