@@ -18,7 +18,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 
-add_compile_options(-Wall -Wextra)
+# -Wno-psabi: without AVX-512 GCC notes that passing its 64-byte vectors (core/lanes.hpp) by
+# value changes the ABI; they never cross a library boundary.
+add_compile_options(-Wall -Wextra -Wno-psabi)
 
 # The library: every source under src/bolus except the command-line entry point.
 file(GLOB_RECURSE BOLUS_SOURCES CONFIGURE_DEPENDS src/bolus/*.cpp)
