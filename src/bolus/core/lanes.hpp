@@ -25,6 +25,16 @@ using Lanes = double __attribute__((vector_size(64)));
 using LaneBits = long long __attribute__((vector_size(64)));
 inline constexpr int lane_count = 8;
 
+// Whether the lanes are the machine's own registers. Without AVX-512 GCC 12 emulates much of the
+// 64-byte arithmetic, shuffles and selects element by element: the solid bench read 0.52e6
+// particle-steps/s with the bond pass in an x86-64-v3 (AVX2) build, so there the callers keep
+// their scalar loops.
+#if defined(__AVX512F__)
+inline constexpr bool native_lanes = true;
+#else
+inline constexpr bool native_lanes = false;
+#endif
+
 // x in every lane.
 inline Lanes broadcast(double x) {
     return Lanes{} + x;

@@ -25,6 +25,7 @@
 #include <span>
 #include <vector>
 
+#include "bolus/core/lanes.hpp"
 #include "bolus/core/mat3.hpp"
 #include "bolus/core/sym_tensor3.hpp"
 #include "bolus/core/vec3.hpp"
@@ -185,11 +186,12 @@ struct SplitPairs {
     const NeighbourLists* across = nullptr;
 };
 
-// Whether evaluate_rates takes SplitPairs for these settings: not with total_lagrangian (whose
-// bonds are summed apart already), periodic axes, density diffusion or solid XSPH, which the
-// bond pass does not carry.
+// Whether evaluate_rates takes SplitPairs for these settings: only where the lanes are the
+// machine's own (core/lanes.hpp), and not with total_lagrangian (whose bonds are summed apart
+// already), periodic axes, density diffusion or solid XSPH, which the bond pass does not carry.
 inline bool bonds_apart(const RateSettings& s) {
-    return !s.total_lagrangian && !s.box.any() && s.density_diffusion == 0 && s.solid_xsph == 0;
+    return native_lanes && !s.total_lagrangian && !s.box.any() && s.density_diffusion == 0 &&
+           s.solid_xsph == 0;
 }
 
 // `pairs` are half lists (NeighbourLists::build with half = true): each pair once, its
