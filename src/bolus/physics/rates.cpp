@@ -150,8 +150,11 @@ inline void kernel_terms(const K kern, const Vec3& xi, const std::uint32_t* jj, 
 //   spread, not exactly.
 constexpr double max_shepard_scale = 1.3;
 
+// With `within` (the full lists of SplitPairs) each particle sums its own side and is finished
+// at once, in one pass; else from the half lists, each thread into its own buffers.
 template <bool Periodic, SmoothingKernel K>
 void bonded_neighbourhood_sums(const K kernel, const NeighbourLists& pairs,
+                               const NeighbourLists* within,
                                const std::vector<RateWorkspace::PairState>& state,
                                const PeriodicBox& box, double support2, bool smoothed_stress,
                                const ArtificialStress& artificial_settings, bool shepard_stress,
@@ -167,8 +170,64 @@ void bonded_neighbourhood_sums(const K kernel, const NeighbourLists& pairs,
     // stress, else only for those whose R is not zero.
     const bool with_artificial = torque_free && coefficient > 0;
     using Sums = RateWorkspace::NeighbourhoodSums;
-    work.neighbourhood_sums.resize(threads);
     const double w0 = kernel.value(0.0);
+    // R, the Shepard scale and k of particle i from its sums.
+    auto finish = [&](std::size_t i, const Sums& total) {
+        if (smoothed_stress) {
+            artificial[i] = artificial_stress((1 / total.weight) * total.stress, coefficient);
+            solid[i].tensile = !(artificial[i] == SymTensor3{});
+        }
+        if (shepard_stress) solid[i].shepard_scale = std::min(1 / total.weight, max_shepard_scale);
+        if (torque_free) {
+            Vec3 torque = stress_torque(solid[i].stress, total.moment);
+            if (with_artificial && solid[i].tensile)
+                torque += stress_torque(artificial[i], total.artificial_moment);
+            solid[i].spin = torque_free_rotation(total.moment, torque);
+        }
+    };
+    if (within) {
+        // finish() writes only i's R, tensile flag, Shepard scale and spin, which no other
+        // particle's sums read.
+        parallel_for_dynamic(n, 256, [&](std::size_t i) {
+            const RateWorkspace::SolidState ti = solid[i];
+            if (!(ti.bond >= 0)) return;
+            Sums total;
+            if (smoothed_stress) total.stress += (ti.volume * w0) * ti.stress;
+            total.weight += ti.volume * w0;
+            const bool artificial_i = with_artificial && (smoothed_stress || ti.tensile);
+            const std::span<const std::uint32_t> list = within->of(i);
+            PairBlock blk;
+            for (std::size_t start = 0; start < list.size(); start += PairBlock::size) {
+                const std::size_t len = std::min(PairBlock::size, list.size() - start);
+                kernel_terms<false>(
+                    kernel, state[i].x, list.data() + start, len,
+                    [&state](std::uint32_t j) -> const Vec3& { return state[j].x; }, box, support2,
+                    blk);
+                for (std::size_t k = 0; k < len; ++k) {
+                    if (blk.r2[k] >= support2) continue;
+                    const std::uint32_t j = list[start + k];
+                    if (solid[j].bond != ti.bond) continue;  // j broken
+                    const double W = blk.W[k], volume_j = solid[j].volume;
+                    if (smoothed_stress) total.stress += (volume_j * W) * solid[j].stress;
+                    total.weight += volume_j * W;
+                    if (torque_free) {
+                        const double rx = blk.rx[k], ry = blk.ry[k], rz = blk.rz[k];
+                        const SymTensor3 rr{rx * rx, ry * ry, rz * rz, rx * ry, rx * rz, ry * rz};
+                        const double F = blk.F[k];
+                        total.moment += (state[j].m * F) * rr;
+                        if (artificial_i)
+                            total.artificial_moment +=
+                                (state[j].m * F *
+                                 artificial_stress_factor(W, inverse_w_dx, exponent)) *
+                                rr;
+                    }
+                }
+            }
+            finish(i, total);
+        });
+        return;
+    }
+    work.neighbourhood_sums.resize(threads);
 #pragma omp parallel
     {
         const int tid = omp_get_thread_num();
@@ -234,17 +293,7 @@ void bonded_neighbourhood_sums(const K kernel, const NeighbourLists& pairs,
             total.moment += part.moment;
             total.artificial_moment += part.artificial_moment;
         }
-        if (smoothed_stress) {
-            artificial[i] = artificial_stress((1 / total.weight) * total.stress, coefficient);
-            solid[i].tensile = !(artificial[i] == SymTensor3{});
-        }
-        if (shepard_stress) solid[i].shepard_scale = std::min(1 / total.weight, max_shepard_scale);
-        if (torque_free) {
-            Vec3 torque = stress_torque(solid[i].stress, total.moment);
-            if (with_artificial && solid[i].tensile)
-                torque += stress_torque(artificial[i], total.artificial_moment);
-            solid[i].spin = torque_free_rotation(total.moment, torque);
-        }
+        finish(i, total);
     });
 }
 
@@ -448,10 +497,10 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         prepare_solid_state(p, sv, s, work.solid, work.artificial_stress);
         const bool smoothed = s.artificial_stress.coefficient > 0 && s.artificial_stress.smoothed;
         if (smoothed || s.shepard_stress || s.torque_free_stress)
-            bonded_neighbourhood_sums<Periodic>(kernel, pairs, state, s.box, support2, smoothed,
-                                                s.artificial_stress, s.shepard_stress,
-                                                s.torque_free_stress, 1 / kernel.value(s.spacing),
-                                                work.solid, work.artificial_stress, work);
+            bonded_neighbourhood_sums<Periodic>(
+                kernel, pairs, apart ? split.within : nullptr, state, s.box, support2, smoothed,
+                s.artificial_stress, s.shepard_stress, s.torque_free_stress,
+                1 / kernel.value(s.spacing), work.solid, work.artificial_stress, work);
     }
     const RateWorkspace::SolidState* const solid = work.solid.data();
     const SymTensor3* const artificial = work.artificial_stress.data();
