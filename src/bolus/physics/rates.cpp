@@ -150,6 +150,26 @@ inline void kernel_terms(const K kern, const Vec3& xi, const std::uint32_t* jj, 
 //   spread, not exactly.
 constexpr double max_shepard_scale = 1.3;
 
+// Calls bond(j, k) for each partner j of particle i in `list` that lies within the support and
+// is bonded to i, its kernel terms in lane k of `blk`. Reads only the bond keys of `solid`.
+template <bool Periodic, SmoothingKernel K, class Bond>
+inline void for_each_bond(const K kernel, std::size_t i, std::span<const std::uint32_t> list,
+                          const std::vector<RateWorkspace::PairState>& state,
+                          const std::vector<RateWorkspace::SolidState>& solid,
+                          const PeriodicBox& box, double support2, PairBlock& blk, Bond&& bond) {
+    for (std::size_t start = 0; start < list.size(); start += PairBlock::size) {
+        const std::size_t len = std::min(PairBlock::size, list.size() - start);
+        kernel_terms<Periodic>(
+            kernel, state[i].x, list.data() + start, len,
+            [&state](std::uint32_t j) -> const Vec3& { return state[j].x; }, box, support2, blk);
+        for (std::size_t k = 0; k < len; ++k) {
+            if (blk.r2[k] >= support2) continue;
+            const std::uint32_t j = list[start + k];
+            if (bonded(solid[i], solid[j])) bond(j, k);
+        }
+    }
+}
+
 // With `within` (the full lists of SplitPairs) each particle sums its own side and is finished
 // at once, in one pass; else from the half lists, each thread into its own buffers.
 template <bool Periodic, SmoothingKernel K>
@@ -195,18 +215,10 @@ void bonded_neighbourhood_sums(const K kernel, const NeighbourLists& pairs,
             if (smoothed_stress) total.stress += (ti.volume * w0) * ti.stress;
             total.weight += ti.volume * w0;
             const bool artificial_i = with_artificial && (smoothed_stress || ti.tensile);
-            const std::span<const std::uint32_t> list = within->of(i);
             PairBlock blk;
-            for (std::size_t start = 0; start < list.size(); start += PairBlock::size) {
-                const std::size_t len = std::min(PairBlock::size, list.size() - start);
-                kernel_terms<false>(
-                    kernel, state[i].x, list.data() + start, len,
-                    [&state](std::uint32_t j) -> const Vec3& { return state[j].x; }, box, support2,
-                    blk);
-                for (std::size_t k = 0; k < len; ++k) {
-                    if (blk.r2[k] >= support2) continue;
-                    const std::uint32_t j = list[start + k];
-                    if (solid[j].bond != ti.bond) continue;  // j broken
+            for_each_bond<false>(
+                kernel, i, within->of(i), state, solid, box, support2, blk,
+                [&](std::uint32_t j, std::size_t k) {
                     const double W = blk.W[k], volume_j = solid[j].volume;
                     if (smoothed_stress) total.stress += (volume_j * W) * solid[j].stress;
                     total.weight += volume_j * W;
@@ -221,8 +233,7 @@ void bonded_neighbourhood_sums(const K kernel, const NeighbourLists& pairs,
                                  artificial_stress_factor(W, inverse_w_dx, exponent)) *
                                 rr;
                     }
-                }
-            }
+                });
             finish(i, total);
         });
         return;
@@ -243,18 +254,10 @@ void bonded_neighbourhood_sums(const K kernel, const NeighbourLists& pairs,
             if (smoothed_stress) sum[i].stress += (ti.volume * w0) * ti.stress;
             sum[i].weight += ti.volume * w0;
             const bool artificial_i = with_artificial && (smoothed_stress || ti.tensile);
-            const std::span<const std::uint32_t> list = pairs.of(i);
-            for (std::size_t start = 0; start < list.size(); start += PairBlock::size) {
-                const std::size_t len = std::min(PairBlock::size, list.size() - start);
-                kernel_terms<Periodic>(
-                    kernel, state[i].x, list.data() + start, len,
-                    [&state](std::uint32_t j) -> const Vec3& { return state[j].x; }, box, support2,
-                    blk);
-                for (std::size_t k = 0; k < len; ++k) {
-                    if (blk.r2[k] >= support2) continue;
-                    const std::uint32_t j = list[start + k];
+            for_each_bond<Periodic>(
+                kernel, i, pairs.of(i), state, solid, box, support2, blk,
+                [&](std::uint32_t j, std::size_t k) {
                     const RateWorkspace::SolidState& tj = solid[j];
-                    if (!bonded(ti, tj)) continue;
                     const double W = blk.W[k];
                     if (weights) {
                         if (smoothed_stress) {
@@ -279,8 +282,7 @@ void bonded_neighbourhood_sums(const K kernel, const NeighbourLists& pairs,
                             if (artificial_j) sum[j].artificial_moment += (state[i].m * f) * rr;
                         }
                     }
-                }
-            }
+                });
         }
     }
     parallel_for(n, [&](std::size_t i) {
