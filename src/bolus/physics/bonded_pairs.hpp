@@ -109,7 +109,8 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
     // The sums, lane by lane, added across the lanes at the end: the force terms in the first
     // loop over a chunk of the list, the velocity gradient and its moment from the products the
     // first loop keeps, in a second (with all twenty sums in one loop they did not fit the
-    // registers, and a quarter of its instructions were spills).
+    // registers: 65 of the loop's 450 sampled instructions were vector moves to and from the
+    // stack).
     Lanes ax{}, ay{}, az{}, drho{}, heat{};
     Lanes g[3][3] = {};
     Lanes mxx{}, myy{}, mzz{}, mxy{}, mxz{}, myz{};
@@ -144,8 +145,8 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
                 tail[q] = q < len ? jj[q] : static_cast<std::uint32_t>(i);  // i: a lane left out
             jj = tail;
         }
-        // c and R are read only under the flags that load them: GCC cannot tell, and zeroing
-        // them for its sake cost 15 % of the bench (one kilobyte of stores per eight pairs).
+        // c and R are read only under the flags that load them, which GCC cannot tell (a false
+        // -Wmaybe-uninitialized).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
         Lanes a[lane_count], b[lane_count], c[lane_count], R[lane_count];
