@@ -185,11 +185,8 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
         Lanes Txx = ti.stress.xx + b[0], Tyy = ti.stress.yy + b[1], Tzz = ti.stress.zz + b[2],
               Txy = ti.stress.xy + b[3], Txz = ti.stress.xz + b[4], Tyz = ti.stress.yz + b[5];
         if (s.artificial_stress) {
-            Lanes f = kernel.value_branchless(r) * s.inverse_w_dx, fn = broadcast(1.0);
-            for (int e = s.exponent; e > 0; e >>= 1) {  // int_pow
-                if (e & 1) fn *= f;
-                f *= f;
-            }
+            const Lanes fn =
+                artificial_stress_factor(kernel.value_branchless(r), s.inverse_w_dx, s.exponent);
             Txx += fn * (Ri.xx + R[0]);
             Tyy += fn * (Ri.yy + R[1]);
             Tzz += fn * (Ri.zz + R[2]);

@@ -43,9 +43,12 @@ struct PenaltyParams {
     int p1 = 12, p2 = 4;
 };
 
-// x^n for n >= 0 by repeated squaring (12 takes 5 multiplies, not 12).
-inline double int_pow(double x, int n) {
-    double r = 1;
+// x^n for n >= 0 by repeated squaring (12 takes 5 multiplies, not 12); x a double or Lanes
+// (core/lanes.hpp).
+template <class T>
+inline T int_pow(T x, int n) {
+    T r{};
+    r += 1;
     while (n > 0) {
         if (n & 1) r *= x;
         x *= x;

@@ -27,8 +27,9 @@ inline SymTensor3 artificial_stress(const SymTensor3& stress_over_rho2, double c
     return -coefficient * positive_part(stress_over_rho2);
 }
 
-// f_ab^n, with w = W(r_ab) and w_dx = W(dx).
-inline double artificial_stress_factor(double w, double inverse_w_dx, int exponent) {
+// f_ab^n, with w = W(r_ab) and w_dx = W(dx); w a double or Lanes (core/lanes.hpp).
+template <class T>
+inline T artificial_stress_factor(T w, double inverse_w_dx, int exponent) {
     return int_pow(w * inverse_w_dx, exponent);
 }
 
