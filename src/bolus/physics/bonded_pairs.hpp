@@ -1,5 +1,5 @@
 // The bonds of a solid particle (paper eqs. 1, 6 and 11-12 over the pairs of one body), summed
-// from its side only, eight partners at a time:
+// from its side only, lane_count partners at a time (eight with AVX-512, four with AVX2):
 //
 //   d rho_a / dt  = sum_b m_b v_ab . grad_a W_ab                                           (1)
 //   d v_a / dt    = sum_b m_b (T_ab - Pi_ab I) . grad_a W_ab,
@@ -105,7 +105,7 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
     const Lanes cutoff2 = broadcast(s.cutoff2), eta2 = broadcast(s.eta2);
     const Lanes r_min = broadcast(1e-9 * s.h);  // keeps 1 / r finite for coincident particles
     const Lanes zero{}, bond_i = broadcast(ti.bond);
-    const LaneBits lane_index{0, 1, 2, 3, 4, 5, 6, 7};
+    const LaneBits lane_index = lane_indices();
     // The sums, lane by lane, added across the lanes at the end: the force terms in the first
     // loop over a chunk of the list, the velocity gradient and its moment from the products the
     // first loop keeps, in a second (with all twenty sums in one loop they did not fit the
@@ -149,7 +149,7 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
         // -Wmaybe-uninitialized).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-        Lanes a[lane_count], b[lane_count], c[lane_count], R[lane_count];
+        Lanes a[record_fields], b[record_fields], c[record_fields], R[record_fields];
         load_transposed(state, sizeof(PairState), jj, a);   // x, v, P / rho^2, rho
         load_transposed(solid, sizeof(SolidState), jj, b);  // sigma / rho^2, V, m
         if (second_line)                                    // c, bond, S^-1, k, contact

@@ -356,12 +356,13 @@ inline void load_neighbours(const RateWorkspace::PairState* state, const std::ui
                             std::size_t len, NeighbourBlock& b) {
     std::size_t k = 0;
 #if defined(__AVX512F__)
-    double* const columns[8] = {b.x, b.y, b.z, b.vx, b.vy, b.vz, b.p_over_rho2, b.rho};
+    double* const columns[record_fields] = {b.x, b.y, b.z, b.vx, b.vy, b.vz, b.p_over_rho2, b.rho};
     // Eight neighbours at a time: each one's 64 bytes in one load, then a transpose (lanes.hpp).
-    for (; k + 8 <= len; k += 8) {
-        Lanes m[lane_count];
+    // With AVX2's four lanes the transposed loads measured 4 % slower than the loop below.
+    for (; k + lane_count <= len; k += lane_count) {
+        Lanes m[record_fields];
         load_transposed(state, sizeof *state, jj + k, m);
-        for (int f = 0; f < 8; ++f) std::memcpy(columns[f] + k, &m[f], sizeof m[f]);
+        for (int f = 0; f < record_fields; ++f) std::memcpy(columns[f] + k, &m[f], sizeof m[f]);
     }
 #endif
 #pragma omp simd
