@@ -149,6 +149,7 @@ inline void load_transposed(const void* base, std::size_t stride, const std::uin
     transpose(m);
 #else
     // Each record's two halves, fields 0-3 and 4-7, transposed apart.
+    static_assert(2 * lane_count == record_fields);
     for (int q = 0; q < lane_count; ++q) {
         m[q] = load_lanes(b + index[q] * stride);
         m[q + 4] = load_lanes(b + index[q] * stride + sizeof(Lanes));
