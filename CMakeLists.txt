@@ -18,8 +18,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 
-# -Wno-psabi: without AVX-512 GCC notes that passing its 64-byte vectors (core/lanes.hpp) by
-# value changes the ABI; they never cross a library boundary.
+# -Wno-psabi: in a build for a target without AVX (plain x86-64) GCC notes that passing the
+# lanes' 32-byte vectors (core/lanes.hpp) by value changes the ABI; they never cross a library
+# boundary. AVX2 and AVX-512 builds do not need it.
 add_compile_options(-Wall -Wextra -Wno-psabi)
 
 # The library: every source under src/bolus except the command-line entry point.
