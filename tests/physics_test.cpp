@@ -635,11 +635,13 @@ TEST(Rates, FluidArtificialViscosityActsOnApproachingPairsOnly) {
 }
 
 // The bonds apart (physics/bonded_pairs.hpp: the pairs within each solid body from full lists,
-// eight at a time, from each side) against the half-list pass that takes every pair once: the
-// same rates to round-off. A jittered cloud of three solid bodies of two materials (two sound
-// speeds) and some fluid, random pressures and deviatoric stresses (so that some particles are
-// tensile and carry Gray's R), some particles broken (D = 1, their pairs only push) and some
-// damaged, under every option the bond pass carries, for both kernels.
+// sixteen or eight at a time, from each side) against the half-list pass that takes every pair once: the
+// same rates to the bond pass's single-precision round-off (measured 3.4e-7 of the largest rate,
+// 1e-7 of the heating; a dropped or wrong term is off by percents). A jittered cloud of three solid
+// bodies of two materials (two sound speeds) and some fluid, random pressures and deviatoric
+// stresses (so that some particles are tensile and carry Gray's R), some particles broken (D = 1,
+// their pairs only push) and some damaged, under every option the bond pass carries, for both
+// kernels.
 TEST(Rates, BondsApartMatchTheHalfListPass) {
     const Cloud c = random_cloud(512, 17);
     const std::size_t n = c.x.size();
@@ -720,10 +722,11 @@ TEST(Rates, BondsApartMatchTheHalfListPass) {
                             dS_worst, std::abs(apart.dS[i](x, y) - half.dS[i](x, y)) / dS_scale);
             }
             const std::string what = std::string(kernel_name(k)) + ", " + option.name;
-            EXPECT_LT(a_worst, 1e-12) << what;
-            EXPECT_LT(drho_worst, 1e-12) << what;
-            EXPECT_LT(dS_worst, 1e-12) << what;
-            EXPECT_NEAR(apart.heating, half.heating, 1e-12 * std::abs(half.heating)) << what;
+            constexpr double single = 2e-6;  // about 30 float roundings
+            EXPECT_LT(a_worst, single) << what;
+            EXPECT_LT(drho_worst, single) << what;
+            EXPECT_LT(dS_worst, single) << what;
+            EXPECT_NEAR(apart.heating, half.heating, single * std::abs(half.heating)) << what;
             EXPECT_GT(half.heating, 0) << what;
             EXPECT_GT(a_scale, 0) << what;
         }

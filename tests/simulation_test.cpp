@@ -416,13 +416,14 @@ region = {{ shape = "food", food = "jelly-bean", rotate = [20, 35, 10] }}
 // body that holds residual stress spin itself up: its angular momentum grows steadily from
 // nothing, and its kinetic energy passes the elastic energy left in it (docs/validation.md, "A
 // free body's spin"). With torque_free_stress the pairs conserve angular momentum to round-off
-// and the body comes to rest.
+// and the body comes to rest. The round-off is the bond pass's single precision: 1.5e-14 kg m^2/s
+// at 0.03 s (in double precision the pass left 1.7e-23), a millionth of the plain form's.
 TEST(Simulation, AFreeStressedBodyDoesNotSpinItselfUpWithTorqueFreeStress) {
     const FreeBody plain = free_stressed_bean(false);
     const FreeBody fixed = free_stressed_bean(true);
     EXPECT_GT(plain.angular_momentum, 1e-8);  // kg m^2/s: 0.1 rad/s would be about 1e-12
     EXPECT_GT(plain.kinetic_energy, 0.1 * plain.elastic_energy);
-    EXPECT_LT(fixed.angular_momentum, 1e-18);
+    EXPECT_LT(fixed.angular_momentum, 1e-4 * plain.angular_momentum);
     EXPECT_LT(fixed.kinetic_energy, 1e-3 * fixed.elastic_energy);
     EXPECT_GT(fixed.elastic_energy, 0.0);  // it does hold residual stress
 }

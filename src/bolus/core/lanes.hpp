@@ -15,12 +15,30 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
+#include <utility>
 
 #if defined(__AVX512F__) || defined(__AVX2__)
 #include <immintrin.h>
 #endif
 
 namespace bolus {
+
+// The element type of a lane vector, or T itself for a scalar: what the templates that take
+// either (the kernels' branchless forms) cast their constants to.
+template <class T>
+struct lane_scalar {
+    using type = T;
+};
+template <class T>
+requires requires(T t) {
+    t[0];
+}
+struct lane_scalar<T> {
+    using type = std::remove_cvref_t<decltype(std::declval<T>()[0])>;
+};
+template <class T>
+using lane_scalar_t = typename lane_scalar<T>::type;
 
 // A neighbour's record: eight doubles, 64 bytes (RateWorkspace::PairState's first line, each
 // line of SolidState, a padded SymTensor3).
@@ -158,5 +176,155 @@ inline void load_transposed(const void* base, std::size_t stride, const std::uin
     transpose4(m[4], m[5], m[6], m[7]);
 #endif
 }
+
+// The lanes of the solid bond pass (physics/bonded_pairs.hpp), whose pair arithmetic runs in
+// single precision: sixteen floats in one 64-byte register with AVX-512, eight in a 32-byte one
+// with AVX2. A float operation does twice the pairs of a double one for the same instruction;
+// the records they are loaded from are 32 bytes (eight floats).
+#if defined(__AVX512F__)
+inline constexpr int float_lane_count = 16;
+#else
+inline constexpr int float_lane_count = 8;
+#endif
+using FloatLanes = float __attribute__((vector_size(4 * float_lane_count)));
+using FloatLaneBits = int __attribute__((vector_size(4 * float_lane_count)));
+inline constexpr int float_record_fields = 8;
+
+#if defined(__AVX2__)
+inline constexpr bool native_float_lanes = true;
+
+inline FloatLanes broadcast_float(double x) {
+    return FloatLanes{} + static_cast<float>(x);
+}
+
+inline FloatLaneBits float_lane_indices() {
+    FloatLaneBits k{};
+    for (int q = 0; q < float_lane_count; ++q) k[q] = q;
+    return k;
+}
+
+inline FloatLanes lane_sqrt(FloatLanes x) {
+#if defined(__AVX512F__)
+    return _mm512_mask_sqrt_ps(x, 0xFFFF, x);  // the unmasked form trips -Wmaybe-uninitialized
+#else
+    return _mm256_sqrt_ps(x);
+#endif
+}
+
+// Whether any lane of a float comparison's result is true (a name of its own: with AVX-512 the
+// float and double lanes' masks are the same size, and GCC converts one to the other).
+inline bool any_float_lane(FloatLaneBits m) {
+#if defined(__AVX512F__)
+    return _mm512_test_epi32_mask(__m512i(m), __m512i(m)) != 0;
+#else
+    return !_mm256_testz_si256(__m256i(m), __m256i(m));
+#endif
+}
+
+// The sum of the lanes in double precision, always in the same order: lanes q and q + 8 first
+// (with sixteen), then eight as ((0 + 4) + (2 + 6)) + ((1 + 5) + (3 + 7)).
+inline double lane_sum(FloatLanes x) {
+#if defined(__AVX512F__)
+    using Float8 = float __attribute__((vector_size(32)));
+    const Float8 lo = __builtin_shufflevector(x, x, 0, 1, 2, 3, 4, 5, 6, 7),
+                 hi = __builtin_shufflevector(x, x, 8, 9, 10, 11, 12, 13, 14, 15);
+    return lane_sum(__builtin_convertvector(lo, Lanes) + __builtin_convertvector(hi, Lanes));
+#else
+    const __m256 v = x;
+    return lane_sum(Lanes(_mm256_cvtps_pd(_mm256_castps256_ps128(v))) +
+                    Lanes(_mm256_cvtps_pd(_mm256_extractf128_ps(v, 1))));
+#endif
+}
+
+// Eight 32-byte rows to eight columns: the 8 x 8 transpose of AVX's unpacks, shuffles and
+// 128-bit permutes (24 one-cycle instructions).
+inline void transpose8(const __m256 (&r)[8], __m256 (&m)[8]) {
+    const __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]),
+                 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]),
+                 t4 = _mm256_unpacklo_ps(r[4], r[5]), t5 = _mm256_unpackhi_ps(r[4], r[5]),
+                 t6 = _mm256_unpacklo_ps(r[6], r[7]), t7 = _mm256_unpackhi_ps(r[6], r[7]);
+    const __m256 u0 = _mm256_shuffle_ps(t0, t2, 0x44), u1 = _mm256_shuffle_ps(t0, t2, 0xEE),
+                 u2 = _mm256_shuffle_ps(t1, t3, 0x44), u3 = _mm256_shuffle_ps(t1, t3, 0xEE),
+                 u4 = _mm256_shuffle_ps(t4, t6, 0x44), u5 = _mm256_shuffle_ps(t4, t6, 0xEE),
+                 u6 = _mm256_shuffle_ps(t5, t7, 0x44), u7 = _mm256_shuffle_ps(t5, t7, 0xEE);
+    m[0] = _mm256_permute2f128_ps(u0, u4, 0x20);
+    m[1] = _mm256_permute2f128_ps(u1, u5, 0x20);
+    m[2] = _mm256_permute2f128_ps(u2, u6, 0x20);
+    m[3] = _mm256_permute2f128_ps(u3, u7, 0x20);
+    m[4] = _mm256_permute2f128_ps(u0, u4, 0x31);
+    m[5] = _mm256_permute2f128_ps(u1, u5, 0x31);
+    m[6] = _mm256_permute2f128_ps(u2, u6, 0x31);
+    m[7] = _mm256_permute2f128_ps(u3, u7, 0x31);
+}
+
+// The 32-byte records (eight floats) at base + index[q] * stride (bytes), q < float_lane_count,
+// one vector per field: m[f][q] is field f of record q.
+inline void load_transposed(const void* base, std::size_t stride, const std::uint32_t* index,
+                            FloatLanes (&m)[float_record_fields]) {
+    const char* const b = static_cast<const char*>(base);
+    auto load8 = [&](int first, __m256(&out)[8]) {
+        __m256 r[8];
+        for (int q = 0; q < 8; ++q)
+            r[q] = _mm256_loadu_ps(reinterpret_cast<const float*>(b + index[first + q] * stride));
+        transpose8(r, out);
+    };
+#if defined(__AVX512F__)
+    // Records 0-7 and 8-15 transposed apart and joined. (One 64-byte row per pair of records,
+    // transposed by 64-byte unpacks, shuffles and two-input permutes, takes fewer instructions
+    // and measured the same: 2.405e6 - 2.417e6 particle-steps/s against 2.36e6 - 2.419e6.)
+    using Float8 = float __attribute__((vector_size(32)));
+    __m256 lo[8], hi[8];
+    load8(0, lo);
+    load8(8, hi);
+    for (int f = 0; f < 8; ++f)
+        m[f] = __builtin_shufflevector(Float8(lo[f]), Float8(hi[f]), 0, 1, 2, 3, 4, 5, 6, 7, 8, 9,
+                                       10, 11, 12, 13, 14, 15);
+#else
+    __m256 cols[8];
+    load8(0, cols);
+    for (int f = 0; f < 8; ++f) m[f] = cols[f];
+#endif
+}
+#else
+// Without AVX2 the bond pass is off (bonds_apart), and these only keep its code compiling.
+inline constexpr bool native_float_lanes = false;
+
+inline FloatLanes broadcast_float(double x) {
+    return FloatLanes{} + static_cast<float>(x);
+}
+
+inline FloatLaneBits float_lane_indices() {
+    FloatLaneBits k{};
+    for (int q = 0; q < float_lane_count; ++q) k[q] = q;
+    return k;
+}
+
+inline FloatLanes lane_sqrt(FloatLanes x) {
+    for (int q = 0; q < float_lane_count; ++q) x[q] = std::sqrt(x[q]);
+    return x;
+}
+
+inline bool any_float_lane(FloatLaneBits m) {
+    for (int q = 0; q < float_lane_count; ++q)
+        if (m[q]) return true;
+    return false;
+}
+
+inline double lane_sum(FloatLanes x) {
+    double d[8];
+    for (int q = 0; q < 8; ++q) d[q] = x[q];
+    return ((d[0] + d[4]) + (d[2] + d[6])) + ((d[1] + d[5]) + (d[3] + d[7]));
+}
+
+inline void load_transposed(const void* base, std::size_t stride, const std::uint32_t* index,
+                            FloatLanes (&m)[float_record_fields]) {
+    const char* const b = static_cast<const char*>(base);
+    for (int q = 0; q < float_lane_count; ++q) {
+        float row[float_record_fields];
+        std::memcpy(row, b + index[q] * stride, sizeof row);
+        for (int f = 0; f < float_record_fields; ++f) m[f][q] = row[f];
+    }
+}
+#endif
 
 }  // namespace bolus

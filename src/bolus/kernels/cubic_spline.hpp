@@ -7,6 +7,8 @@
 
 #include <numbers>
 
+#include "bolus/core/lanes.hpp"
+
 namespace bolus {
 
 struct CubicSpline {
@@ -53,30 +55,33 @@ struct CubicSpline {
     }
     // value and gradient_factor for q < 2 (the caller has tested the support), as selects
     // that vectorise.
-    template <class T>  // double, or Lanes (core/lanes.hpp)
+    template <class T>  // double, Lanes or FloatLanes (core/lanes.hpp)
     T value_branchless(T r) const {
-        const T q = r * inv_h;
-        const T t = 2 - q;
-        const T inner = sigma_over_h3 * (1 - 1.5 * q * q + 0.75 * q * q * q);
-        const T outer = sigma_over_h3 * 0.25 * t * t * t;
-        return q < 1 ? inner : outer;
+        using E = lane_scalar_t<T>;
+        const T q = r * E(inv_h);
+        const T t = E(2) - q;
+        const T inner = E(sigma_over_h3) * (E(1) - E(1.5) * q * q + E(0.75) * q * q * q);
+        const T outer = E(sigma_over_h3) * E(0.25) * t * t * t;
+        return q < E(1) ? inner : outer;
     }
     template <class T>
     T gradient_factor_branchless(T r) const {
-        const T q = r * inv_h;
-        const T t = 2 - q;
-        const T inner = sigma_over_h5 * (-3 + 2.25 * q);
-        const T outer = -sigma_over_h5 * 0.75 * t * t / q;
-        return q < 1 ? inner : outer;
+        using E = lane_scalar_t<T>;
+        const T q = r * E(inv_h);
+        const T t = E(2) - q;
+        const T inner = E(sigma_over_h5) * (E(-3) + E(2.25) * q);
+        const T outer = E(-sigma_over_h5) * E(0.75) * t * t / q;
+        return q < E(1) ? inner : outer;
     }
     // The same given 1 / r from the caller (no division here).
     template <class T>
     T gradient_factor_branchless(T r, T inv_r) const {
-        const T q = r * inv_h;
-        const T t = 2 - q;
-        const T inner = sigma_over_h5 * (-3 + 2.25 * q);
-        const T outer = -sigma_over_h4 * 0.75 * t * t * inv_r;
-        return q < 1 ? inner : outer;
+        using E = lane_scalar_t<T>;
+        const T q = r * E(inv_h);
+        const T t = E(2) - q;
+        const T inner = E(sigma_over_h5) * (E(-3) + E(2.25) * q);
+        const T outer = E(-sigma_over_h4) * E(0.75) * t * t * inv_r;
+        return q < E(1) ? inner : outer;
     }
 };
 

@@ -5,6 +5,8 @@
 
 #include <numbers>
 
+#include "bolus/core/lanes.hpp"
+
 namespace bolus {
 
 struct WendlandC2 {
@@ -46,17 +48,19 @@ struct WendlandC2 {
     }
     // value and gradient_factor for q < 2 (the caller has tested the support), without a
     // branch.
-    template <class T>  // double, or Lanes (core/lanes.hpp)
+    template <class T>  // double, Lanes or FloatLanes (core/lanes.hpp)
     T value_branchless(T r) const {
-        const T q = r * inv_h;
-        const T t = 1 - 0.5 * q;
-        return sigma_over_h3 * t * t * t * t * (2 * q + 1);
+        using E = lane_scalar_t<T>;
+        const T q = r * E(inv_h);
+        const T t = E(1) - E(0.5) * q;
+        return E(sigma_over_h3) * t * t * t * t * (E(2) * q + E(1));
     }
     template <class T>
     T gradient_factor_branchless(T r) const {
-        const T q = r * inv_h;
-        const T t = 1 - 0.5 * q;
-        return sigma_over_h5 * (-5 * t * t * t);
+        using E = lane_scalar_t<T>;
+        const T q = r * E(inv_h);
+        const T t = E(1) - E(0.5) * q;
+        return E(sigma_over_h5) * (E(-5) * t * t * t);
     }
     // The same (no division to share; the caller's 1 / r is not needed).
     template <class T>

@@ -1,5 +1,6 @@
 // The bonds of a solid particle (paper eqs. 1, 6 and 11-12 over the pairs of one body), summed
-// from its side only, lane_count partners at a time (eight with AVX-512, four with AVX2):
+// from its side only, float_lane_count partners at a time (sixteen with AVX-512, eight with
+// AVX2), in single precision:
 //
 //   d rho_a / dt  = sum_b m_b v_ab . grad_a W_ab                                           (1)
 //   d v_a / dt    = sum_b m_b (T_ab - Pi_ab I) . grad_a W_ab,
@@ -14,14 +15,26 @@
 // the same terms, from full lists of the pairs within each body (NeighbourLists::split_by_group):
 // each pair is computed from both sides, and nothing is added to the partner. The two sides'
 // pair forces are equal and opposite to the last bit (the same operations on negated
-// separations), so momentum is kept as with half lists; each particle's sums depend on its own
-// list alone, not on how the particles are shared among threads.
+// separations); each particle's sums depend on its own list alone, not on how the particles are
+// shared among threads.
+//
+// Single precision: each particle's positions, velocities and states stay in double; the pass
+// reads a float copy (RateWorkspace::BondRecord, written once per evaluation) and adds each
+// sum's lanes in double at the end. A separation is taken from integer anchors and small
+// offsets, so it carries a float's rounding of itself (about 6e-8 of r), not of the position;
+// a velocity difference carries the roundings of the two velocities (6e-8 of |v|: for a food
+// moving at 0.05 m/s and 0.2 mm spacing a spurious strain rate of about 2e-5 per second). The
+// rates then agree with the double-precision half-list pass to about 3e-7 of their largest
+// (tests/physics_test.cpp), far inside the discretisation's error. The pair forces are still
+// equal and opposite to the last bit, but each side's sum is rounded as a float, so momentum
+// (and with torque_free_stress angular momentum) is kept to a float's round-off of the sums.
 //
 // A pair of the body with a broken particle (D = 1) is not bonded: it only pushes (each side's
 // compressive pressure and Monaghan's viscosity, rates.hpp), through broken_bond below, one
 // lane at a time.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <span>
 
@@ -39,7 +52,8 @@ struct BondSettings {
     ArtificialViscosity viscosity;
     // Gray's term: read where some particle's R is not zero (R_b from `artificial`).
     bool artificial_stress = false;
-    double inverse_w_dx = 0;  // 1 / W(dx)
+    double inverse_w_dx = 0;    // 1 / W(dx)
+    double anchor_spacing = 0;  // L of RateWorkspace::BondRecord (bond_anchor_spacing)
     int exponent = 4;
     bool uniform_sound_speed = true;  // else each partner's sound speed is read
     bool any_broken = false;          // else every listed pair of an intact particle is bonded
@@ -80,52 +94,101 @@ inline void broken_bond(const K kernel, const RateWorkspace::PairState& si,
     out.acceleration -= (sj.m * (ti.contact + tj.contact + pi) * F) * r;
 }
 
-// The sums of particle i over `list` (its partners of the same body), i intact or not.
-// `artificial` holds R of every particle and is readable 64 bytes from each element (padded).
-template <SmoothingKernel K>
-BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t> list,
-                   const RateWorkspace::PairState* state, const RateWorkspace::SolidState* solid,
-                   const SymTensor3* artificial, double rest_density_i, const BondSettings& s) {
-    using PairState = RateWorkspace::PairState;
-    using SolidState = RateWorkspace::SolidState;
-    const PairState si = state[i];
-    const SolidState ti = solid[i];
+// The power of two at or below h: the anchors' spacing L of RateWorkspace::BondRecord. An
+// offset is then at most L / 2 < h / 2, held to a float's 6e-8 of that, and the anchors are
+// exact floats while |x| < 2^24 L (over 2 km at h = 0.1 mm).
+inline double bond_anchor_spacing(double h) {
+    return std::ldexp(1.0, std::ilogb(h));
+}
+
+// Particle i's bond record from its pair and solid state and its R.
+inline RateWorkspace::BondRecord bond_record(const RateWorkspace::PairState& st,
+                                             const RateWorkspace::SolidState& so,
+                                             const SymTensor3& R, double anchor_spacing) {
+    RateWorkspace::BondRecord b{};
+    const double x[3] = {st.x.x, st.x.y, st.x.z};
+    for (int k = 0; k < 3; ++k) {
+        const double anchor = std::nearbyint(x[k] / anchor_spacing);
+        b.anchor[k] = static_cast<float>(anchor);
+        b.offset[k] = static_cast<float>(x[k] - anchor * anchor_spacing);
+    }
+    b.rho = static_cast<float>(st.rho);
+    b.mass = static_cast<float>(st.m);
+    b.v[0] = static_cast<float>(st.v.x), b.v[1] = static_cast<float>(st.v.y);
+    b.v[2] = static_cast<float>(st.v.z);
+    b.volume = static_cast<float>(so.volume);
+    b.bond = static_cast<float>(so.bond);
+    b.sound_speed = static_cast<float>(so.sound_speed);
+    b.shepard_scale = static_cast<float>(so.shepard_scale);
+    const double stress[6] = {so.stress.xx, so.stress.yy, so.stress.zz,
+                              so.stress.xy, so.stress.xz, so.stress.yz};
+    const double artificial[6] = {R.xx, R.yy, R.zz, R.xy, R.xz, R.yz};
+    for (int k = 0; k < 6; ++k) {
+        b.stress[k] = static_cast<float>(stress[k]);
+        b.artificial[k] = static_cast<float>(artificial[k]);
+    }
+    b.spin[0] = static_cast<float>(so.spin.x), b.spin[1] = static_cast<float>(so.spin.y);
+    b.spin[2] = static_cast<float>(so.spin.z);
+    return b;
+}
+
+// bond_sums below, compiled apart for Gray's term, for the record's fourth line (sound speeds that
+// differ, a broken particle, shepard_stress, torque_free_stress) and for the moment M: each variant
+// keeps only its own sums and flags in the registers.
+template <bool Artificial, bool FourthLine, bool Moment, SmoothingKernel K>
+BondSums bond_sums_of(const K kernel, std::size_t i, std::span<const std::uint32_t> list,
+                      const RateWorkspace::BondRecord* record,
+                      const RateWorkspace::PairState* state, const RateWorkspace::SolidState* solid,
+                      double rest_density_i, const BondSettings& s) {
+    using BondRecord = RateWorkspace::BondRecord;
+    using L = FloatLanes;
+    constexpr std::size_t lanes = float_lane_count;
+    const RateWorkspace::SolidState ti = solid[i];
     BondSums out;
     if (!(ti.bond >= 0)) {  // i is broken: none of its pairs is a bond
         for (const std::uint32_t j : list)
-            broken_bond(kernel, si, ti, state[j], solid[j], rest_density_i, s, out);
+            broken_bond(kernel, state[i], ti, state[j], solid[j], rest_density_i, s, out);
         return out;
     }
-    const bool second_line =
-        !s.uniform_sound_speed || s.any_broken || s.shepard_stress || s.torque_free;
-    const SymTensor3 Ri = artificial[i];
-    const Lanes xi = broadcast(si.x.x), yi = broadcast(si.x.y), zi = broadcast(si.x.z);
-    const Lanes vxi = broadcast(si.v.x), vyi = broadcast(si.v.y), vzi = broadcast(si.v.z);
-    const Lanes rho_i = broadcast(si.rho), c_i = broadcast(ti.sound_speed);
-    const Lanes cutoff2 = broadcast(s.cutoff2), eta2 = broadcast(s.eta2);
-    const Lanes r_min = broadcast(1e-9 * s.h);  // keeps 1 / r finite for coincident particles
-    const Lanes zero{}, bond_i = broadcast(ti.bond);
-    const LaneBits lane_index = lane_indices();
-    // The sums, lane by lane, added across the lanes at the end: the force terms in the first
-    // loop over a chunk of the list, the velocity gradient and its moment from the products the
-    // first loop keeps, in a second (with all twenty sums in one loop they did not fit the
-    // registers: 65 of the loop's 450 sampled instructions were vector moves to and from the
-    // stack).
-    Lanes ax{}, ay{}, az{}, drho{}, heat{};
-    Lanes g[3][3] = {};
-    Lanes mxx{}, myy{}, mzz{}, mxy{}, mxz{}, myz{};
+    const BondRecord& bi = record[i];
+    const L ax_i = broadcast_float(bi.anchor[0]), ay_i = broadcast_float(bi.anchor[1]),
+            az_i = broadcast_float(bi.anchor[2]);
+    const L ox_i = broadcast_float(bi.offset[0]), oy_i = broadcast_float(bi.offset[1]),
+            oz_i = broadcast_float(bi.offset[2]);
+    const L vx_i = broadcast_float(bi.v[0]), vy_i = broadcast_float(bi.v[1]),
+            vz_i = broadcast_float(bi.v[2]);
+    const L rho_i = broadcast_float(bi.rho), c_i = broadcast_float(bi.sound_speed);
+    const L spacing = broadcast_float(s.anchor_spacing);
+    const L cutoff2 = broadcast_float(s.cutoff2), eta2 = broadcast_float(s.eta2);
+    const L r_min = broadcast_float(1e-9 * s.h);  // keeps 1 / r finite for coincident particles
+    const float h = static_cast<float>(s.h), alpha = static_cast<float>(s.viscosity.alpha),
+                beta = static_cast<float>(s.viscosity.beta);
+    const L zero{}, bond_i = broadcast_float(bi.bond);
+    const bool any_broken = FourthLine && s.any_broken, shepard = FourthLine && s.shepard_stress,
+               torque_free = FourthLine && s.torque_free,
+               uniform_sound_speed = !FourthLine || s.uniform_sound_speed;
+    const float inverse_w_dx = static_cast<float>(s.inverse_w_dx);
+    const int exponent = s.exponent;
+    const FloatLaneBits lane_index = float_lane_indices();
+    // The sums, lane by lane, added across the lanes (in double) at the end: the force terms in
+    // the first loop over a chunk of the list, the velocity gradient and its moment from the
+    // products the first loop keeps, in a second (with all twenty sums in one loop they did not
+    // fit the registers).
+    L ax{}, ay{}, az{}, drho{}, heat{};
+    L g[3][3] = {};
+    L mxx{}, myy{}, mzz{}, mxy{}, mxz{}, myz{};
     constexpr std::size_t chunk_blocks = 16;
     struct Products {
-        Lanes wv[3], wr[3], r[3];  // w v_ab, w r_ab and r_ab, w = -V_b F
+        L wv[3], wr[3], r[3];  // w v_ab, w r_ab and r_ab, w = -V_b F
     };
-    alignas(64) Products kept[chunk_blocks];
+    alignas(32) Products kept[chunk_blocks];
     std::size_t blocks = 0;
     auto add_gradients = [&] {
         for (std::size_t k = 0; k < blocks; ++k) {
             const Products& p = kept[k];
             for (int x = 0; x < 3; ++x)
                 for (int y = 0; y < 3; ++y) g[x][y] += p.wv[x] * p.r[y];
-            if (s.gradient_correction) {
+            if constexpr (Moment) {
                 mxx += p.wr[0] * p.r[0];
                 myy += p.wr[1] * p.r[1];
                 mzz += p.wr[2] * p.r[2];
@@ -136,86 +199,90 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
         }
         blocks = 0;
     };
-    for (std::size_t start = 0; start < list.size(); start += lane_count) {
-        const std::size_t len = std::min<std::size_t>(lane_count, list.size() - start);
-        std::uint32_t tail[lane_count];
+    constexpr std::size_t line = 32;  // bytes: the records' lines
+    const char* const base = reinterpret_cast<const char*>(record);
+    for (std::size_t start = 0; start < list.size(); start += lanes) {
+        const std::size_t len = std::min(lanes, list.size() - start);
+        std::uint32_t tail[lanes];
         const std::uint32_t* jj = list.data() + start;
-        if (len < lane_count) {
-            for (std::size_t q = 0; q < lane_count; ++q)
+        if (len < lanes) {
+            for (std::size_t q = 0; q < lanes; ++q)
                 tail[q] = q < len ? jj[q] : static_cast<std::uint32_t>(i);  // i: a lane left out
             jj = tail;
         }
-        // c and R are read only under the flags that load them, which GCC cannot tell (a false
-        // -Wmaybe-uninitialized).
+        // The fourth line is read only under the flags that load it, which GCC cannot tell (a
+        // false -Wmaybe-uninitialized).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-        Lanes a[record_fields], b[record_fields], c[record_fields], R[record_fields];
-        load_transposed(state, sizeof(PairState), jj, a);   // x, v, P / rho^2, rho
-        load_transposed(solid, sizeof(SolidState), jj, b);  // sigma / rho^2, V, m
-        if (second_line)                                    // c, bond, S^-1, k, contact
-            load_transposed(reinterpret_cast<const char*>(solid) + 64, sizeof(SolidState), jj, c);
-        if (s.artificial_stress) load_transposed(artificial, sizeof(SymTensor3), jj, R);
-        const Lanes rx = xi - a[0], ry = yi - a[1], rz = zi - a[2];
-        const Lanes vx = vxi - a[3], vy = vyi - a[4], vz = vzi - a[5];
-        const Lanes rho_j = a[7];
-        const Lanes r2 = rx * rx + ry * ry + rz * rz;
-        LaneBits bonded = lane_index < static_cast<long long>(len);
-        if (s.any_broken) {
-            const LaneBits broken = bonded & (c[1] != bond_i) & (r2 < cutoff2);
+        L a[float_record_fields], b[float_record_fields], t[float_record_fields],
+            e[float_record_fields];
+        load_transposed(base, sizeof(BondRecord), jj, a);             // anchor, offset, rho, m
+        load_transposed(base + line, sizeof(BondRecord), jj, b);      // v, V, sigma / rho^2
+        load_transposed(base + 2 * line, sizeof(BondRecord), jj, t);  // sigma / rho^2, R
+        if constexpr (FourthLine) load_transposed(base + 3 * line, sizeof(BondRecord), jj, e);
+        const L rx = (ax_i - a[0]) * spacing + (ox_i - a[3]);
+        const L ry = (ay_i - a[1]) * spacing + (oy_i - a[4]);
+        const L rz = (az_i - a[2]) * spacing + (oz_i - a[5]);
+        const L vx = vx_i - b[0], vy = vy_i - b[1], vz = vz_i - b[2];
+        const L rho_j = a[6];
+        const L r2 = rx * rx + ry * ry + rz * rz;
+        FloatLaneBits bonded = lane_index < static_cast<int>(len);
+        if (any_broken) {
+            const FloatLaneBits broken = bonded & (e[0] != bond_i) & (r2 < cutoff2);
             for (std::size_t q = 0; q < len; ++q)
                 if (broken[q])
-                    broken_bond(kernel, si, ti, state[jj[q]], solid[jj[q]], rest_density_i, s, out);
-            bonded &= c[1] == bond_i;
+                    broken_bond(kernel, state[i], ti, state[jj[q]], solid[jj[q]], rest_density_i, s,
+                                out);
+            bonded &= e[0] == bond_i;
         }
-        const LaneBits inside = bonded & (r2 < cutoff2);
-        if (!any(inside)) continue;
+        const FloatLaneBits inside = bonded & (r2 < cutoff2);
+        if (!any_float_lane(inside)) continue;
         // One division serves the kernel's 1 / r, Monaghan's 1 / (r^2 + eta^2) and 1 / rho_ab.
-        const Lanes root = lane_sqrt(r2);
-        const Lanes r = root > r_min ? root : r_min;
-        const Lanes rho_ab = 0.5 * (rho_i + rho_j), r2_eta2 = r2 + eta2;
-        const Lanes inverse = 1.0 / (r * r2_eta2 * rho_ab);
-        const Lanes F =
+        const L root = lane_sqrt(r2);
+        const L r = root > r_min ? root : r_min;
+        const L rho_ab = 0.5f * (rho_i + rho_j), r2_eta2 = r2 + eta2;
+        const L inverse = 1.0f / (r * r2_eta2 * rho_ab);
+        const L F =
             inside ? kernel.gradient_factor_branchless(r, inverse * r2_eta2 * rho_ab) : zero;
-        const Lanes v_dot_r = vx * rx + vy * ry + vz * rz;
+        const L v_dot_r = vx * rx + vy * ry + vz * rz;
         // Monaghan's Pi where the pair closes.
-        const Lanes c_ab = s.uniform_sound_speed ? c_i : 0.5 * (c_i + c[0]);
-        const Lanes mu = v_dot_r < zero ? s.h * v_dot_r * (inverse * r * rho_ab) : zero;
-        const Lanes pi =
-            (-s.viscosity.alpha * c_ab * mu + s.viscosity.beta * mu * mu) * (inverse * r * r2_eta2);
-        Lanes Txx = ti.stress.xx + b[0], Tyy = ti.stress.yy + b[1], Tzz = ti.stress.zz + b[2],
-              Txy = ti.stress.xy + b[3], Txz = ti.stress.xz + b[4], Tyz = ti.stress.yz + b[5];
-        if (s.artificial_stress) {
-            const Lanes fn =
-                artificial_stress_factor(kernel.value_branchless(r), s.inverse_w_dx, s.exponent);
-            Txx += fn * (Ri.xx + R[0]);
-            Tyy += fn * (Ri.yy + R[1]);
-            Tzz += fn * (Ri.zz + R[2]);
-            Txy += fn * (Ri.xy + R[3]);
-            Txz += fn * (Ri.xz + R[4]);
-            Tyz += fn * (Ri.yz + R[5]);
+        const L c_ab = uniform_sound_speed ? c_i : 0.5f * (c_i + e[1]);
+        const L mu = v_dot_r < zero ? h * v_dot_r * (inverse * r * rho_ab) : zero;
+        const L pi = (-alpha * c_ab * mu + beta * mu * mu) * (inverse * r * r2_eta2);
+        L Txx = bi.stress[0] + b[4], Tyy = bi.stress[1] + b[5], Tzz = bi.stress[2] + b[6],
+          Txy = bi.stress[3] + b[7], Txz = bi.stress[4] + t[0], Tyz = bi.stress[5] + t[1];
+        if constexpr (Artificial) {
+            const L fn =
+                artificial_stress_factor(kernel.value_branchless(r), inverse_w_dx, exponent);
+            Txx += fn * (bi.artificial[0] + t[2]);
+            Tyy += fn * (bi.artificial[1] + t[3]);
+            Tzz += fn * (bi.artificial[2] + t[4]);
+            Txy += fn * (bi.artificial[3] + t[5]);
+            Txz += fn * (bi.artificial[4] + t[6]);
+            Tyz += fn * (bi.artificial[5] + t[7]);
         }
-        if (s.shepard_stress) {
-            const Lanes scale = 0.5 * (ti.shepard_scale + c[2]);
+        if (shepard) {
+            const L scale = 0.5f * (bi.shepard_scale + e[2]);
             Txx *= scale, Tyy *= scale, Tzz *= scale, Txy *= scale, Txz *= scale, Tyz *= scale;
         }
         // (T - Pi I) . r F, then the torque-free term (k_a + k_b) x r F.
-        Lanes px = F * (Txx * rx + Txy * ry + Txz * rz - pi * rx);
-        Lanes py = F * (Txy * rx + Tyy * ry + Tyz * rz - pi * ry);
-        Lanes pz = F * (Txz * rx + Tyz * ry + Tzz * rz - pi * rz);
-        if (s.torque_free) {
-            const Lanes kx = ti.spin.x + c[3], ky = ti.spin.y + c[4], kz = ti.spin.z + c[5];
+        L px = F * (Txx * rx + Txy * ry + Txz * rz - pi * rx);
+        L py = F * (Txy * rx + Tyy * ry + Tyz * rz - pi * ry);
+        L pz = F * (Txz * rx + Tyz * ry + Tzz * rz - pi * rz);
+        if (torque_free) {
+            const L kx = bi.spin[0] + e[3], ky = bi.spin[1] + e[4], kz = bi.spin[2] + e[5];
             px += F * (ky * rz - kz * ry);
             py += F * (kz * rx - kx * rz);
             pz += F * (kx * ry - ky * rx);
         }
-        const Lanes m_j = b[7];
+        const L m_j = a[7];
         ax += m_j * px;
         ay += m_j * py;
         az += m_j * pz;
-        const Lanes continuity = v_dot_r * F;
+        const L continuity = v_dot_r * F;
         drho += m_j * continuity;
         heat += m_j * pi * continuity;
-        const Lanes w = -(b[6] * F);  // -V_b F
+        const L w = -(b[3] * F);  // -V_b F
         Products& p = kept[blocks];
         p.wv[0] = w * vx, p.wv[1] = w * vy, p.wv[2] = w * vz;
         p.wr[0] = w * rx, p.wr[1] = w * ry, p.wr[2] = w * rz;
@@ -226,12 +293,35 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
     add_gradients();
     out.acceleration += Vec3{lane_sum(ax), lane_sum(ay), lane_sum(az)};
     out.density_rate += lane_sum(drho);
-    out.heating += 0.5 * si.m * lane_sum(heat);
+    out.heating += 0.5 * state[i].m * lane_sum(heat);
     for (int x = 0; x < 3; ++x)
         for (int y = 0; y < 3; ++y) out.velocity_gradient(x, y) = lane_sum(g[x][y]);
     out.moment = {lane_sum(mxx), lane_sum(myy), lane_sum(mzz),
                   lane_sum(mxy), lane_sum(mxz), lane_sum(myz)};
     return out;
+}
+
+// The sums of particle i over `list` (its partners of the same body), i intact or not, from
+// the bond records (and, for a broken pair, the double-precision states).
+template <SmoothingKernel K>
+BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t> list,
+                   const RateWorkspace::BondRecord* record, const RateWorkspace::PairState* state,
+                   const RateWorkspace::SolidState* solid, double rest_density_i,
+                   const BondSettings& s) {
+    const bool fourth = !s.uniform_sound_speed || s.any_broken || s.shepard_stress || s.torque_free;
+    auto with = [&]<bool A, bool F, bool M>() {
+        return bond_sums_of<A, F, M>(kernel, i, list, record, state, solid, rest_density_i, s);
+    };
+    auto moment = [&]<bool A, bool F>() {
+        return s.gradient_correction ? with.template operator()<A, F, true>()
+                                     : with.template operator()<A, F, false>();
+    };
+    auto fourth_line = [&]<bool A>() {
+        return fourth ? moment.template operator()<A, true>()
+                      : moment.template operator()<A, false>();
+    };
+    return s.artificial_stress ? fourth_line.template operator()<true>()
+                               : fourth_line.template operator()<false>();
 }
 
 }  // namespace bolus

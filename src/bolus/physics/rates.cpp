@@ -900,7 +900,13 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         bond.torque_free = torque_free;
         bond.gradient_correction = correct_gradient;
         bond.tension_free_separation = tension_free_separation;
+        bond.anchor_spacing = bond_anchor_spacing(h);
         work.bond_heating.assign(n, 0.0);
+        work.bond_records.resize(n);
+        parallel_for(n, [&](std::size_t i) {
+            work.bond_records[i] =
+                bond_record(state[i], solid[i], artificial[i], bond.anchor_spacing);
+        });
     }
 
     // Add the thread buffers in thread order (and with the bonds apart, each particle's bonds).
@@ -926,8 +932,9 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                     out.acceleration[i] += sv.bond_acceleration[i];
                     out.density_rate[i] -= p.density[i] * (g(0, 0) + g(1, 1) + g(2, 2));
                 } else if (apart) {
-                    const BondSums b = bond_sums(kernel, i, split.within->of(i), state.data(),
-                                                 solid, artificial, p.rest_density[i], bond);
+                    const BondSums b =
+                        bond_sums(kernel, i, split.within->of(i), work.bond_records.data(),
+                                  state.data(), solid, p.rest_density[i], bond);
                     out.acceleration[i] += b.acceleration;
                     out.density_rate[i] += b.density_rate;
                     work.bond_heating[i] = b.heating;

@@ -147,6 +147,19 @@ struct RateWorkspace {
         std::int16_t tensile;  // 1 when its artificial stress is not zero
     };
     static_assert(sizeof(SolidState) == 128);
+    // A solid particle as its bond partners read it (physics/bonded_pairs.hpp): four 32-byte
+    // lines of floats, the first three read by every bond, the fourth only where the sound
+    // speeds differ, a particle is broken, or with shepard_stress or torque_free_stress. The
+    // position is x = anchor L + offset, with L a power of two near h (bond_anchor_spacing) and
+    // the anchor an integer, so that a bond's separation is exact to a float's rounding of
+    // itself, not of the positions: r_ab = (anchor_a - anchor_b) L + (offset_a - offset_b), the
+    // anchors' difference and its product with L exact.
+    struct alignas(64) BondRecord {
+        float anchor[3], offset[3], rho, mass;
+        float v[3], volume, stress[6], artificial[6];  // sigma / rho^2 as in SolidState; R
+        float bond, sound_speed, shepard_scale, spin[3], unused[2];  // spin: k
+    };
+    static_assert(sizeof(BondRecord) == 4 * 32);
     // One thread's sums of the symmetric pair terms.
     struct Accumulator {
         std::vector<Mat3> velocity_gradient;      // solids
@@ -166,6 +179,7 @@ struct RateWorkspace {
     std::vector<PairState> state;
     std::vector<SolidState> solid;
     std::vector<SymTensor3> artificial_stress;  // Gray's R_a, read only for tensile particles
+    std::vector<BondRecord> bond_records;       // with the bonds apart (bonded_pairs.hpp)
     // One particle's sums over its bonded neighbourhood (rates.cpp, bonded_neighbourhood_sums):
     // with ArtificialStress::smoothed the weighted sum of sigma / rho^2, the Shepard weight, and
     // with RateSettings::torque_free_stress the moments B and C of torque_free_stress.hpp.
@@ -190,8 +204,8 @@ struct SplitPairs {
 // machine's own (core/lanes.hpp), and not with total_lagrangian (whose bonds are summed apart
 // already), periodic axes, density diffusion or solid XSPH, which the bond pass does not carry.
 inline bool bonds_apart(const RateSettings& s) {
-    return native_lanes && !s.total_lagrangian && !s.box.any() && s.density_diffusion == 0 &&
-           s.solid_xsph == 0;
+    return native_lanes && native_float_lanes && !s.total_lagrangian && !s.box.any() &&
+           s.density_diffusion == 0 && s.solid_xsph == 0;
 }
 
 // `pairs` are half lists (NeighbourLists::build with half = true): each pair once, its

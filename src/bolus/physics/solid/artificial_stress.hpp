@@ -8,6 +8,7 @@
 // epsilon = 0.3; n = 4 is Gray's exponent. Both are scene parameters.
 #pragma once
 
+#include "bolus/core/lanes.hpp"
 #include "bolus/core/sym_tensor3.hpp"
 #include "bolus/physics/wall_penalty.hpp"  // int_pow
 
@@ -27,10 +28,10 @@ inline SymTensor3 artificial_stress(const SymTensor3& stress_over_rho2, double c
     return -coefficient * positive_part(stress_over_rho2);
 }
 
-// f_ab^n, with w = W(r_ab) and w_dx = W(dx); w a double or Lanes (core/lanes.hpp).
+// f_ab^n, with w = W(r_ab) and w_dx = W(dx); w a double, Lanes or FloatLanes (core/lanes.hpp).
 template <class T>
 inline T artificial_stress_factor(T w, double inverse_w_dx, int exponent) {
-    return int_pow(w * inverse_w_dx, exponent);
+    return int_pow(w * lane_scalar_t<T>(inverse_w_dx), exponent);
 }
 
 }  // namespace bolus
