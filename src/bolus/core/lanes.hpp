@@ -190,8 +190,13 @@ using FloatLanes = float __attribute__((vector_size(4 * float_lane_count)));
 using FloatLaneBits = int __attribute__((vector_size(4 * float_lane_count)));
 inline constexpr int float_record_fields = 8;
 
+// Whether the float lanes are the machine's own registers. Without AVX2 the bond pass is off
+// (bonds_apart), and the functions below only keep its code compiling.
 #if defined(__AVX2__)
 inline constexpr bool native_float_lanes = true;
+#else
+inline constexpr bool native_float_lanes = false;
+#endif
 
 inline FloatLanes broadcast_float(double x) {
     return FloatLanes{} + static_cast<float>(x);
@@ -203,6 +208,7 @@ inline FloatLaneBits float_lane_indices() {
     return k;
 }
 
+#if defined(__AVX2__)
 inline FloatLanes lane_sqrt(FloatLanes x) {
 #if defined(__AVX512F__)
     return _mm512_mask_sqrt_ps(x, 0xFFFF, x);  // the unmasked form trips -Wmaybe-uninitialized
@@ -286,19 +292,6 @@ inline void load_transposed(const void* base, std::size_t stride, const std::uin
 #endif
 }
 #else
-// Without AVX2 the bond pass is off (bonds_apart), and these only keep its code compiling.
-inline constexpr bool native_float_lanes = false;
-
-inline FloatLanes broadcast_float(double x) {
-    return FloatLanes{} + static_cast<float>(x);
-}
-
-inline FloatLaneBits float_lane_indices() {
-    FloatLaneBits k{};
-    for (int q = 0; q < float_lane_count; ++q) k[q] = q;
-    return k;
-}
-
 inline FloatLanes lane_sqrt(FloatLanes x) {
     for (int q = 0; q < float_lane_count; ++q) x[q] = std::sqrt(x[q]);
     return x;
