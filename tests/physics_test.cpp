@@ -635,13 +635,13 @@ TEST(Rates, FluidArtificialViscosityActsOnApproachingPairsOnly) {
 }
 
 // The bonds apart (physics/bonded_pairs.hpp: the pairs within each solid body from full lists,
-// sixteen or eight at a time, from each side) against the half-list pass that takes every pair once: the
-// same rates to the bond pass's single-precision round-off (measured 3.4e-7 of the largest rate,
-// 1e-7 of the heating; a dropped or wrong term is off by percents). A jittered cloud of three solid
-// bodies of two materials (two sound speeds) and some fluid, random pressures and deviatoric
-// stresses (so that some particles are tensile and carry Gray's R), some particles broken (D = 1,
-// their pairs only push) and some damaged, under every option the bond pass carries, for both
-// kernels.
+// sixteen or eight at a time, from each side) against the half-list pass that takes every pair
+// once: the same rates to the bond pass's single-precision round-off (measured 3.4e-7 of the
+// largest rate, 1e-7 of the heating; a dropped or wrong term is off by percents). A jittered cloud
+// of three solid bodies of two materials (two sound speeds) and some fluid, random pressures and
+// deviatoric stresses (so that some particles are tensile and carry Gray's R), some particles
+// broken (D = 1, their pairs only push) and some damaged, under every option the bond pass carries,
+// for both kernels.
 TEST(Rates, BondsApartMatchTheHalfListPass) {
     const Cloud c = random_cloud(512, 17);
     const std::size_t n = c.x.size();
