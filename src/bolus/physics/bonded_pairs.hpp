@@ -132,14 +132,13 @@ inline RateWorkspace::BondRecord bond_record(const RateWorkspace::PairState& st,
     return b;
 }
 
-// bond_sums below, compiled apart for Gray's term, for the record's fourth line (sound speeds that
-// differ, a broken particle, shepard_stress, torque_free_stress) and for the moment M: each variant
-// keeps only its own sums and flags in the registers.
-template <bool Artificial, bool FourthLine, bool Moment, SmoothingKernel K>
-BondSums bond_sums_of(const K kernel, std::size_t i, std::span<const std::uint32_t> list,
-                      const RateWorkspace::BondRecord* record,
-                      const RateWorkspace::PairState* state, const RateWorkspace::SolidState* solid,
-                      double rest_density_i, const BondSettings& s) {
+// The sums of particle i over `list` (its partners of the same body), i intact or not, from
+// the bond records (and, for a broken pair, the double-precision states).
+template <SmoothingKernel K>
+BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t> list,
+                   const RateWorkspace::BondRecord* record, const RateWorkspace::PairState* state,
+                   const RateWorkspace::SolidState* solid, double rest_density_i,
+                   const BondSettings& s) {
     using BondRecord = RateWorkspace::BondRecord;
     using L = FloatLanes;
     constexpr std::size_t lanes = float_lane_count;
@@ -164,9 +163,11 @@ BondSums bond_sums_of(const K kernel, std::size_t i, std::span<const std::uint32
     const float h = static_cast<float>(s.h), alpha = static_cast<float>(s.viscosity.alpha),
                 beta = static_cast<float>(s.viscosity.beta);
     const L zero{}, bond_i = broadcast_float(bi.bond);
-    const bool any_broken = FourthLine && s.any_broken, shepard = FourthLine && s.shepard_stress,
-               torque_free = FourthLine && s.torque_free,
-               uniform_sound_speed = !FourthLine || s.uniform_sound_speed;
+    const bool artificial = s.artificial_stress, moment = s.gradient_correction;
+    const bool fourth_line =
+        !s.uniform_sound_speed || s.any_broken || s.shepard_stress || s.torque_free;
+    const bool any_broken = s.any_broken, shepard = s.shepard_stress, torque_free = s.torque_free,
+               uniform_sound_speed = s.uniform_sound_speed;
     const float inverse_w_dx = static_cast<float>(s.inverse_w_dx);
     const int exponent = s.exponent;
     const FloatLaneBits lane_index = float_lane_indices();
@@ -188,7 +189,7 @@ BondSums bond_sums_of(const K kernel, std::size_t i, std::span<const std::uint32
             const Products& p = kept[k];
             for (int x = 0; x < 3; ++x)
                 for (int y = 0; y < 3; ++y) g[x][y] += p.wv[x] * p.r[y];
-            if constexpr (Moment) {
+            if (moment) {
                 mxx += p.wr[0] * p.r[0];
                 myy += p.wr[1] * p.r[1];
                 mzz += p.wr[2] * p.r[2];
@@ -219,7 +220,7 @@ BondSums bond_sums_of(const K kernel, std::size_t i, std::span<const std::uint32
         load_transposed(base, sizeof(BondRecord), jj, a);             // anchor, offset, rho, m
         load_transposed(base + line, sizeof(BondRecord), jj, b);      // v, V, sigma / rho^2
         load_transposed(base + 2 * line, sizeof(BondRecord), jj, t);  // sigma / rho^2, R
-        if constexpr (FourthLine) load_transposed(base + 3 * line, sizeof(BondRecord), jj, e);
+        if (fourth_line) load_transposed(base + 3 * line, sizeof(BondRecord), jj, e);
         const L rx = (ax_i - a[0]) * spacing + (ox_i - a[3]);
         const L ry = (ay_i - a[1]) * spacing + (oy_i - a[4]);
         const L rz = (az_i - a[2]) * spacing + (oz_i - a[5]);
@@ -251,7 +252,7 @@ BondSums bond_sums_of(const K kernel, std::size_t i, std::span<const std::uint32
         const L pi = (-alpha * c_ab * mu + beta * mu * mu) * (inverse * r * r2_eta2);
         L Txx = bi.stress[0] + b[4], Tyy = bi.stress[1] + b[5], Tzz = bi.stress[2] + b[6],
           Txy = bi.stress[3] + b[7], Txz = bi.stress[4] + t[0], Tyz = bi.stress[5] + t[1];
-        if constexpr (Artificial) {
+        if (artificial) {
             const L fn =
                 artificial_stress_factor(kernel.value_branchless(r), inverse_w_dx, exponent);
             Txx += fn * (bi.artificial[0] + t[2]);
@@ -299,29 +300,6 @@ BondSums bond_sums_of(const K kernel, std::size_t i, std::span<const std::uint32
     out.moment = {lane_sum(mxx), lane_sum(myy), lane_sum(mzz),
                   lane_sum(mxy), lane_sum(mxz), lane_sum(myz)};
     return out;
-}
-
-// The sums of particle i over `list` (its partners of the same body), i intact or not, from
-// the bond records (and, for a broken pair, the double-precision states).
-template <SmoothingKernel K>
-BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t> list,
-                   const RateWorkspace::BondRecord* record, const RateWorkspace::PairState* state,
-                   const RateWorkspace::SolidState* solid, double rest_density_i,
-                   const BondSettings& s) {
-    const bool fourth = !s.uniform_sound_speed || s.any_broken || s.shepard_stress || s.torque_free;
-    auto with = [&]<bool A, bool F, bool M>() {
-        return bond_sums_of<A, F, M>(kernel, i, list, record, state, solid, rest_density_i, s);
-    };
-    auto moment = [&]<bool A, bool F>() {
-        return s.gradient_correction ? with.template operator()<A, F, true>()
-                                     : with.template operator()<A, F, false>();
-    };
-    auto fourth_line = [&]<bool A>() {
-        return fourth ? moment.template operator()<A, true>()
-                      : moment.template operator()<A, false>();
-    };
-    return s.artificial_stress ? fourth_line.template operator()<true>()
-                               : fourth_line.template operator()<false>();
 }
 
 }  // namespace bolus
