@@ -128,7 +128,8 @@ TEST(SceneLoad, FullSceneRoundTrips) {
     ASSERT_TRUE(c.sound_speed);
     EXPECT_EQ(*c.sound_speed, 40);
     EXPECT_EQ(c.courant, 0.4);
-    EXPECT_EQ(c.skin, 0.2);
+    ASSERT_TRUE(c.skin);
+    EXPECT_EQ(*c.skin, 0.2);
     EXPECT_EQ(c.domain_min, Vec3(-2, -2, -2));
     EXPECT_EQ(c.domain_max, Vec3(2, 3, 4));
     EXPECT_EQ(c.periodic, (std::array<bool, 3>{true, false, true}));

@@ -206,6 +206,35 @@ region = { shape = "box", min = [0, 0, 0], max = [0.005, 0.005, 0.005] }
               0.75 * c.solid_courant * sim.smoothing_length() / sim.materials()[0].sound_speed());
 }
 
+TEST(SceneSolid, TheListSkinDefaultsByPhase) {
+    // Left out, the skin is 0.05 of the support for solids alone and 0.1 with fluid; given, as
+    // given.
+    const std::string cube = R"(
+[[material]]
+name = "gel"
+density = 1200
+bulk_modulus = 350e3
+shear_modulus = 260e3
+[[solid]]
+name = "cube"
+material = "gel"
+region = { shape = "box", min = [0, 0, 0], max = [0.005, 0.005, 0.005] }
+)";
+    const std::string water = R"(
+[[fluid]]
+name = "water"
+region = { shape = "box", min = [0.01, 0, 0], max = [0.015, 0.005, 0.005] }
+)";
+    const Simulation solid(load(base + cube));
+    EXPECT_NEAR(solid.list_skin(), 0.05 * 2 * solid.smoothing_length(), 1e-15);
+    const Simulation mixed(load(base + cube + water));
+    EXPECT_NEAR(mixed.list_skin(), 0.1 * 2 * mixed.smoothing_length(), 1e-15);
+    std::string given = base + cube;
+    given.insert(given.find("gravity"), "skin = 0.2\n");
+    const Simulation set(load(given));
+    EXPECT_NEAR(set.list_skin(), 0.2 * 2 * set.smoothing_length(), 1e-15);
+}
+
 TEST(SceneSolid, AnInclusionOrClampBesideTheBodyIsAnError) {
     // A region that takes none of the body's particles would give a run without the core or
     // the grip the scene describes: an error naming the solid and the part.

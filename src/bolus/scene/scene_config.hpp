@@ -203,7 +203,8 @@ struct SceneConfig {
     // eq. 2's xi; unset: exact for a shear flow of the fill (physics/viscous_normalisation.hpp)
     std::optional<double> cleary_xi;
     bool wall_half_space_viscosity = true;  // wall samples' viscous weight by normal distance
-    double skin = 0.1;                      // neighbour-list skin, fraction of the support
+    // The neighbour-list skin, a fraction of the support; unset: default_skin (Simulation).
+    std::optional<double> skin;
     Vec3 domain_min{-1, -1, -1}, domain_max{1, 1, 1};   // a particle outside is a failure
     std::array<bool, 3> periodic{false, false, false};  // periodic along x, y, z (domain box)
     Vec3 body_force{0, 0, 0};      // extra acceleration on every particle (e.g. Poiseuille drive)

@@ -736,8 +736,11 @@ Table build_scene_schema() {
     add(sim,
         s::number("courant").with_default(d.courant).with_unit("1").above(0).at_most(1).describe(
             "The Courant factor of the time-step rule."));
-    add(sim, s::number("skin").with_default(d.skin).with_unit("1").at_least(0).at_most(1).describe(
-                 "The neighbour-list skin as a fraction of the kernel support."));
+    add(sim, s::number("skin").optional().with_unit("1").at_least(0).at_most(1).describe(
+                 "The neighbour-list skin as a fraction of the kernel support. Left "
+                 "out: 0.1 in a scene with fluid, 0.05 in one of solids alone, whose "
+                 "particles move a smaller part of a spacing per step (the faster of "
+                 "each, measured: docs/performance.md)."));
     add(sim,
         s::vec3("domain_min")
             .with_default(d.domain_min)
@@ -1025,7 +1028,7 @@ class Converter {
         c.cleary_xi = sim.optional_number("cleary_xi");
         c.wall_half_space_viscosity = sim.boolean("wall_half_space_viscosity");
         c.courant = sim.number("courant");
-        c.skin = sim.number("skin");
+        c.skin = sim.optional_number("skin");
         c.domain_min = sim.vec3("domain_min");
         c.domain_max = sim.vec3("domain_max");
         for (int i = 0; i < 3; ++i) {

@@ -62,6 +62,7 @@ class Simulation {
     double sound_speed() const { return sound_speed_; }
     double cleary_xi() const { return settings_.cleary_xi; }  // eq. 2's xi as used
     double smoothing_length() const { return h_; }
+    double list_skin() const { return skin_; }  // m
     // The wall penalty's own step limit, at the stiffest particle's sound speed.
     double penalty_time_step() const;
 
