@@ -183,11 +183,8 @@ velocity = [0, 0, -0.01]
     }
 }
 
-TEST(SceneSolid, TheStepResolvesTheLongitudinalWaveNotOnlyTheBulkSoundSpeed) {
-    // The jelly baby's K 350 kPa variant (G 260 kPa): eq. 8's c = sqrt(K / rho0) = 17.1 m/s,
-    // the longitudinal wave sqrt((K + 4 G / 3) / rho0) = 24.1 m/s. Its chew blew up at
-    // 0.5 h / c; without walls or fluid the step is eq. 13's at the faster speed.
-    SceneConfig c = load(base + R"(
+// A 5 mm cube of the jelly baby's K 350 kPa variant (G 260 kPa), nothing else.
+const std::string gel_cube = R"(
 [[material]]
 name = "gel"
 density = 1200
@@ -197,7 +194,13 @@ shear_modulus = 260e3
 name = "cube"
 material = "gel"
 region = { shape = "box", min = [0, 0, 0], max = [0.005, 0.005, 0.005] }
-)");
+)";
+
+TEST(SceneSolid, TheStepResolvesTheLongitudinalWaveNotOnlyTheBulkSoundSpeed) {
+    // The jelly baby's K 350 kPa variant (G 260 kPa): eq. 8's c = sqrt(K / rho0) = 17.1 m/s,
+    // the longitudinal wave sqrt((K + 4 G / 3) / rho0) = 24.1 m/s. Its chew blew up at
+    // 0.5 h / c; without walls or fluid the step is eq. 13's at the faster speed.
+    SceneConfig c = load(base + gel_cube);
     Simulation sim(c);
     const double c_p = std::sqrt((350e3 + 4.0 / 3.0 * 260e3) / 1200);
     EXPECT_NEAR(sim.materials()[0].wave_speed(), c_p, 1e-12);
@@ -209,27 +212,16 @@ region = { shape = "box", min = [0, 0, 0], max = [0.005, 0.005, 0.005] }
 TEST(SceneSolid, TheListSkinDefaultsByPhase) {
     // Left out, the skin is 0.05 of the support for solids alone and 0.1 with fluid; given, as
     // given.
-    const std::string cube = R"(
-[[material]]
-name = "gel"
-density = 1200
-bulk_modulus = 350e3
-shear_modulus = 260e3
-[[solid]]
-name = "cube"
-material = "gel"
-region = { shape = "box", min = [0, 0, 0], max = [0.005, 0.005, 0.005] }
-)";
     const std::string water = R"(
 [[fluid]]
 name = "water"
 region = { shape = "box", min = [0.01, 0, 0], max = [0.015, 0.005, 0.005] }
 )";
-    const Simulation solid(load(base + cube));
+    const Simulation solid(load(base + gel_cube));
     EXPECT_NEAR(solid.list_skin(), 0.05 * 2 * solid.smoothing_length(), 1e-15);
-    const Simulation mixed(load(base + cube + water));
+    const Simulation mixed(load(base + gel_cube + water));
     EXPECT_NEAR(mixed.list_skin(), 0.1 * 2 * mixed.smoothing_length(), 1e-15);
-    std::string given = base + cube;
+    std::string given = base + gel_cube;
     given.insert(given.find("gravity"), "skin = 0.2\n");
     const Simulation set(load(given));
     EXPECT_NEAR(set.list_skin(), 0.2 * 2 * set.smoothing_length(), 1e-15);
