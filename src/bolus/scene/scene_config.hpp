@@ -203,7 +203,8 @@ struct SceneConfig {
     // eq. 2's xi; unset: exact for a shear flow of the fill (physics/viscous_normalisation.hpp)
     std::optional<double> cleary_xi;
     bool wall_half_space_viscosity = true;  // wall samples' viscous weight by normal distance
-    // The neighbour-list skin, a fraction of the support; unset: default_skin (Simulation).
+    // The neighbour-list skin, a fraction of the support; unset: 0.05 for solids alone, 0.1
+    // with fluid (Simulation::Simulation).
     std::optional<double> skin;
     Vec3 domain_min{-1, -1, -1}, domain_max{1, 1, 1};   // a particle outside is a failure
     std::array<bool, 3> periodic{false, false, false};  // periodic along x, y, z (domain box)

@@ -423,6 +423,7 @@ class Session {
             {"wall_seconds", r.wall_seconds},
             {"particle_steps_per_second", r.particle_steps_per_second},
             {"neighbour_rebuilds", sim_.neighbour_rebuilds()},
+            {"list_skin", sim_.list_skin()},  // m: the scene's, or its phase's default
             {"bytes_per_particle", sim_.bytes_per_particle()},
         };
         write_summary_json(dir_ / "summary.json", summary);
