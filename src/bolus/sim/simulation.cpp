@@ -104,7 +104,7 @@ Simulation::Simulation(SceneConfig scene) : scene_(expand_mouth(std::move(scene)
     h_ = s.h_over_dx * s.spacing;
     support_ = 2 * h_;  // both kernels have support 2h
     // Fluids cross a skin of 0.1 support in about 8 steps at the bench's speeds, solids in about
-    // 70: at 0.05 the solid bench and the jelly bean's bite ran 4 % and 8 % faster (fewer pairs
+    // 70: at 0.05 the solid bench and the jelly bean's bite ran 2-4 % and 8 % faster (fewer pairs
     // for more rebuilds), the fluid bench 12 % slower (docs/performance.md).
     skin_ = s.skin.value_or(s.fluids.empty() ? 0.05 : 0.1) * support_;
     sound_speed_ = s.sound_speed ? *s.sound_speed : 10 * s.max_speed;  // eq. 4
