@@ -24,6 +24,7 @@
 #include "bolus/physics/solid/gradient_correction.hpp"
 #include "bolus/physics/solid/plasticity.hpp"
 #include "bolus/physics/solid/torque_free_stress.hpp"
+#include "bolus/physics/wall_friction.hpp"
 
 using namespace bolus;
 
@@ -950,4 +951,27 @@ TEST(TorqueFreeStress, IsotropicCollinearAndEmptyNeighbourhoods) {
     EXPECT_LT(norm(line.torque(S, k)), 1e-8 * norm(t));  // the closed-form eigen-solver
 
     EXPECT_EQ(norm(torque_free_rotation(SymTensor3{}, Vec3{})), 0.0);
+}
+
+TEST(WallFriction, CoulombWhileSlidingADragBelowTheCreepSpeed) {
+    // Sliding fast: mu N against the motion, whatever the speed.
+    const double mu = 0.3, push = 50, dt = 1e-5;
+    const Vec3 fast = wall_friction_acceleration({0.2, -0.1, 0}, push, mu, dt);
+    EXPECT_NEAR(norm(fast), mu * push, 1e-12);
+    EXPECT_NEAR(dot(fast, Vec3{0.2, -0.1, 0}) / (norm(fast) * norm(Vec3{0.2, -0.1, 0})), -1, 1e-14);
+    // Slower than 2 dt mu N (3e-4 m/s here): a drag that takes half the velocity per step.
+    const Vec3 slow{1e-4, 0, 0};
+    const Vec3 a = wall_friction_acceleration(slow, push, mu, dt);
+    EXPECT_NEAR(a.x, -0.5 * slow.x / dt, 1e-12);
+    EXPECT_LT(norm(a), mu * push);
+    // Continuous at the creep speed, and nothing without a push, a coefficient, motion or a step.
+    const Vec3 edge{2 * dt * mu * push, 0, 0};
+    EXPECT_NEAR(wall_friction_acceleration(edge, push, mu, dt).x, -mu * push, 1e-12);
+    EXPECT_EQ(norm(wall_friction_acceleration(slow, 0, mu, dt)), 0);
+    EXPECT_EQ(norm(wall_friction_acceleration(slow, push, 0, dt)), 0);
+    EXPECT_EQ(norm(wall_friction_acceleration({}, push, mu, dt)), 0);
+    EXPECT_EQ(norm(wall_friction_acceleration(slow, push, mu, 0)), 0);
+    // The tangential part leaves nothing along the push.
+    const Vec3 n = normalized(Vec3{0, 1, 1});
+    EXPECT_NEAR(dot(tangential_part({1, 2, 3}, n), n), 0, 1e-15);
 }

@@ -83,6 +83,12 @@ TEST(ValidationSolid, BrittleBar) {
 // Known failure, kept visible: the plate's period is 22-23 % above the plane-strain
 // thin-plate value (the SPH plate is too soft in bending: its free faces transmit less stress
 // than they carry), 13 % with solid_numerics.shepard_stress; see docs/validation.md.
+// Wall friction (beyond the paper): a gel block slides down a 30 degree slope at g sin
+// frictionless and at g (sin - mu cos) with mu 0.3, each within 5 %, and mu 0.3 holds it on 10.
+TEST(ValidationSolid, SlidingBlockFollowsCoulombsLaw) {
+    for (const CaseResult& r : friction_cases(CaseSize::quick)) expect_passes(r);
+}
+
 TEST(ValidationSolid, DISABLED_OscillatingPlate) {
     for (const CaseResult& r : plate_cases(CaseSize::quick)) expect_passes(r);
 }

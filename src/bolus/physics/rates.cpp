@@ -754,14 +754,16 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
             double wall_viscosity = 2 * si.mu;  // 4 mu mu / (mu + mu)
             PenaltyParams penalty = s.penalty;
             bool solid_wall_av = false;
+            double friction = 0;  // mu against walls (wall_friction.hpp)
             if constexpr (Solids) {
                 solid_wall_av = !ti.fluid && s.solid_wall_viscosity;
                 if (!ti.fluid) {
-                    // Frictionless contact, the penalty at the solid's own sound speed.
+                    // The penalty at the solid's own sound speed; friction if its material has it.
                     wall_viscosity = 0;
                     const double c = ti.sound_speed;
                     penalty.strength =
                         s.penalty.strength * (c * c) / (s.sound_speed * s.sound_speed);
+                    friction = sv.materials[sv.material[i]].wall_friction;
                 }
             }
             // This particle's reaction on the current wall body: the force F = -m_i sum_k a_k
@@ -773,8 +775,19 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
             std::uint32_t body = UINT32_MAX;
             Vec3 body_acceleration{}, body_moment{};
             bool touching = false;
+            // With friction, the body's normal push N and its weighted sums of the tangential
+            // relative velocity and of r_ik (wall_friction.hpp).
+            double push = 0;
+            Vec3 push_slip{}, push_r{};
             auto close_body = [&] {
                 if (body == UINT32_MAX) return;
+                if (push > 0) {
+                    const Vec3 slip = push_slip / push;
+                    const Vec3 a_f = wall_friction_acceleration(slip, push, friction, s.time_step);
+                    body_acceleration += a_f;
+                    body_moment += cross(push_r / push, si.m * a_f);
+                    acc.heating -= si.m * dot(a_f, slip);
+                }
                 a_i += body_acceleration;
                 const Vec3 force = -si.m * body_acceleration;
                 add_reaction(acc, body, force, cross(si.x, force) + body_moment, touching,
@@ -805,6 +818,8 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                         body = b;
                         body_acceleration = body_moment = Vec3{};
                         touching = false;
+                        push = 0;
+                        push_slip = push_r = Vec3{};
                     }
                     const Vec3 r{blk.rx[kb], blk.ry[kb], blk.rz[kb]};
                     const Vec3 nk = w.normal[k];
@@ -842,6 +857,12 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                         a_wall = (pv.acceleration * weight) * away;
                         touching = touching || (pv.acceleration != 0 && weight > 0);
                         stiffness_i += pv.stiffness * weight;
+                        if (friction > 0 && pv.acceleration > 0 && weight > 0) {
+                            const double push_k = pv.acceleration * weight;
+                            push += push_k;
+                            push_slip += push_k * tangential_part(si.v - wall_v[k], away);
+                            push_r += push_k * r;
+                        }
                         // The tangential part of the potential's gradient (wall_penalty.hpp).
                         if (t > 1e-12 * dx) {
                             const Vec3 t_hat = (r - d * nk) / t;
@@ -850,9 +871,12 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                         body_moment += cross(r, si.m * a_wall);
                     }
                     // Eq. 2's viscous term against the wall (fluid), or the paper's solid-wall
-                    // pairs in eq. 6's viscous sum (solid): Monaghan's artificial viscosity, which
-                    // damps the approach (a food does not bounce off a tooth) and leaves sliding
-                    // free (Pi is zero for v . r >= 0).
+                    // pairs in eq. 6's viscous sum (solid): Monaghan's artificial viscosity. Pi
+                    // acts on every sample the particle moves towards (v . r < 0), the ones ahead
+                    // of a sliding particle as well as the ones below an approaching one, so it
+                    // damps the approach (a food does not bounce off a tooth) and drags against
+                    // sliding: a viscous no-slip, the paper's intent (a gel block stays on a 30
+                    // degree slope: validation, sliding-block).
                     // The fluid's is weighted by the sample's normal distance: the sheet then pulls
                     // as the half space behind it (physics/viscous_normalisation.hpp).
                     if (wall_viscosity > 0) a_wall += (wall_viscous[kb] * wall_weight(d)) * r;

@@ -14,9 +14,10 @@
 // tension_free_separation (off unless the scene asks) such a pair of solids moving apart
 // enters eq. 1 only to relieve a compressed particle (rho > rho0), so that an opening crack or
 // gap puts neither side in tension. Solids meet walls through the penalty with their own sound
-// speed, D = strength c_a^2, and no friction (the paper's frictionless food-teeth contact), with
-// the wall sample in the artificial viscosity sum as the paper includes wall pairs in eq. 6's
-// viscous term (it damps the approach only). Optional, off unless the scene asks: density diffusion
+// speed, D = strength c_a^2, and no friction (the paper's frictionless food-teeth contact) unless
+// the material sets one (wall_friction.hpp), with the wall sample in the artificial viscosity sum
+// as the paper includes wall pairs in eq. 6's viscous term for no-slip (it damps the approach and
+// drags against sliding). Optional, off unless the scene asks: density diffusion
 // (delta-SPH, Molteni & Colagrossi 2009) and XSPH drift (Monaghan 1989).
 #pragma once
 
@@ -34,6 +35,7 @@
 #include "bolus/physics/solid/artificial_stress.hpp"
 #include "bolus/physics/solid/artificial_viscosity.hpp"
 #include "bolus/physics/viscous_normalisation.hpp"
+#include "bolus/physics/wall_friction.hpp"
 #include "bolus/physics/wall_penalty.hpp"
 
 namespace bolus {
@@ -47,6 +49,7 @@ struct ParticleView {
 struct SolidView {
     struct Material {
         double sound_speed, shear_modulus;
+        double wall_friction = 0;  // mu against walls (wall_friction.hpp); 0 frictionless
     };
     std::span<const std::int32_t> material;  // index into `materials`, -1 for fluid
     std::span<const std::int32_t> body;
@@ -99,6 +102,7 @@ struct RateSettings {
     bool torque_free_stress = false;
     double solid_xsph = 0;             // XSPH epsilon over bonded solid pairs; 0 off
     bool solid_wall_viscosity = true;  // solid-wall pairs in the artificial viscosity sum
+    double time_step = 0;  // the step's dt: wall friction's drag limit (wall_friction.hpp)
     // Bonded pairs in total Lagrangian form (SolidView::bond_*), not in this pass.
     bool total_lagrangian = false;
 };

@@ -600,6 +600,16 @@ Table material_table() {
             .describe(
                 "The crack growth speed C_g (eq. 20); default 0.4 of the longitudinal wave speed "
                 "sqrt((K + 4 G / 3) / rho0) (Benz & Asphaug 1994)."));
+    t.params.push_back(
+        s::number("wall_friction")
+            .with_default(d.wall_friction)
+            .with_unit("1")
+            .at_least(0)
+            .at_most(2)
+            .describe("The Coulomb friction coefficient mu of the material against every wall "
+                      "(beyond the paper, whose food-teeth contact is frictionless): mu times the "
+                      "penalty's push opposes sliding, and below a creep speed of 2 dt mu N it "
+                      "holds the particle as static friction would (physics/wall_friction.hpp)."));
     return t;
 }
 
@@ -868,9 +878,11 @@ Table build_scene_schema() {
     add(solid, s::boolean("wall_viscosity")
                    .with_default(d.wall_viscosity)
                    .describe("Include solid-wall pairs in the artificial viscosity sum, as the "
-                             "paper includes wall pairs in eq. 6's viscous term: it damps a "
-                             "food's approach to a tooth (no bouncing off); sliding stays "
-                             "frictionless."));
+                             "paper includes wall pairs in eq. 6's viscous term for no-slip: it "
+                             "damps a food's approach to a tooth (no bouncing off) and drags "
+                             "against sliding (a gel block stays on a 30 degree slope). Off, "
+                             "the contact is frictionless unless the material sets "
+                             "`wall_friction`."));
     add(solid, s::boolean("gradient_correction")
                    .with_default(d.gradient_correction)
                    .describe("Correct the SPH velocity gradient of eqs. 11-12 so that it is exact "
@@ -1275,6 +1287,7 @@ class Converter {
             m.failure_strain = *eps_f;
         }
         m.weibull_modulus = r.number("weibull_modulus");
+        m.wall_friction = r.number("wall_friction");
         if (auto k = r.optional_number("flaw_density")) m.flaw_density = *k;
         if (auto cg = r.optional_number("crack_speed"))
             m.crack_speed = *cg;

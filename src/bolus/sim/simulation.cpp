@@ -179,7 +179,7 @@ Simulation::Simulation(SceneConfig scene) : scene_(expand_mouth(std::move(scene)
     settings_.solid_wall_viscosity = s.wall_viscosity;
     if (has_solids()) {
         for (const SolidMaterial& m : materials_)
-            solid_view_.materials.push_back({m.sound_speed(), m.shear_modulus});
+            solid_view_.materials.push_back({m.sound_speed(), m.shear_modulus, m.wall_friction});
     }
     if (total_lagrangian()) {
         settings_.total_lagrangian = true;
@@ -616,6 +616,7 @@ void Simulation::evaluate(std::span<const Vec3> x, std::span<const Vec3> v,
         solid_view_.bond_acceleration = total_lagrangian_.acceleration();
         solid_view_.bond_velocity_gradient = total_lagrangian_.velocity_gradient();
     }
+    settings_.time_step = dt_;  // the step's (0 before the first)
     evaluate_rates(view, solid_view_, pairs_, wall_view_, wall_pairs_, settings_, rates_,
                    workspace_,
                    bonds_apart() ? SplitPairs{&bonds_within_, &bonds_across_} : SplitPairs{});

@@ -688,6 +688,104 @@ std::vector<CaseResult> brittle_bar_cases(CaseSize size) {
     return out;
 }
 
+SlidingBlockResult validate_sliding_block(CaseSize size, double friction, double angle_deg,
+                                          bool wall_viscosity) {
+    const double dx = size == CaseSize::quick ? 1e-3 : 0.5e-3;
+    const double g = 9.81, angle = angle_deg * pi / 180;
+    // The jelly-bean gel (MODEL.md experiment 2) on a flat mesh floor; gravity tilted by the
+    // angle instead of the floor, so that the slide runs along x.
+    SolidMaterial gel;
+    gel.name = "gel";
+    gel.density = 1200;
+    gel.bulk_modulus = 3.15e6;
+    gel.shear_modulus = 1.17e6;
+    gel.wall_friction = friction;
+    SceneConfig s;
+    s.name = "sliding-block";
+    s.source_file = "validation:sliding-block";
+    s.spacing = dx;
+    s.wall_viscosity = wall_viscosity;
+    s.gravity = {g * std::sin(angle), 0, -g * std::cos(angle)};
+    s.max_speed = 0.5;
+    s.domain_min = {-0.02, -0.02, -0.01};
+    s.domain_max = {0.06, 0.02, 0.02};
+    s.materials.push_back(gel);
+    SolidConfig block;
+    block.name = "block";
+    block.material = "gel";
+    block.region.kind = ShapeConfig::Kind::box;
+    block.region.min = {-4e-3, -4e-3, 0};
+    block.region.max = {4e-3, 4e-3, 4e-3};
+    s.solids.push_back(block);
+    s.walls.push_back(platen("floor", {-0.015, -0.01, -4 * dx}, {0.05, 0.01, 0}, 0));
+    Simulation sim(s);
+
+    // The block's mean velocity along the slope from t0 on, once the drop onto the penalty has
+    // rung down; its slope is the acceleration.
+    constexpr double t0 = 0.02, t_end = 0.1;
+    constexpr int samples = 40;
+    std::vector<double> t, v;
+    double x0 = 0;
+    for (int k = 0; k <= samples; ++k) {
+        const double at = t0 + (t_end - t0) * k / samples;
+        while (sim.time() < at) sim.step();
+        t.push_back(sim.time());
+        v.push_back(body_velocity(sim, 0).x);
+        const double x = body_mean(sim, sim.particles()[sim.fields().position], 0).x;
+        if (k == 0) x0 = x;
+        if (k == samples) {
+            SlidingBlockResult r;
+            r.acceleration = slope(t, v);
+            r.coulomb_acceleration =
+                std::max(g * (std::sin(angle) - friction * std::cos(angle)), 0.0);
+            r.displacement = x - x0;
+            r.free_displacement = 0.5 * g * std::sin(angle) * (t.back() - t0) * (t.back() - t0);
+            r.particles = sim.particles().size();
+            r.steps = sim.step_count();
+            return r;
+        }
+    }
+    return {};
+}
+
+std::vector<CaseResult> friction_cases(CaseSize size) {
+    std::vector<CaseResult> out;
+    auto slide = [&](double mu, double angle) {
+        const SlidingBlockResult r = validate_sliding_block(size, mu, angle, false);
+        out.push_back(relative(
+            "sliding-block",
+            fmt::format("without the wall viscosity, acceleration at mu {} on a {} degree slope vs "
+                        "g (sin - mu cos)",
+                        mu, angle),
+            r.acceleration, r.coulomb_acceleration, 5,
+            fmt::format("{:.4f} m/s^2 against {:.4f}; {} particles, {} steps", r.acceleration,
+                        r.coulomb_acceleration, r.particles, r.steps)));
+    };
+    // The creep against a frictionless slide over the same time, in per cent.
+    auto held = [&](std::string quantity, double mu, double angle, bool wall_viscosity) {
+        const SlidingBlockResult r = validate_sliding_block(size, mu, angle, wall_viscosity);
+        out.push_back({"sliding-block", std::move(quantity),
+                       100 * std::abs(r.displacement) / r.free_displacement, 2, "%",
+                       fmt::format("moved {:.2f} um in 0.08 s, frictionless {:.2f} mm; "
+                                   "acceleration {:.4f} m/s^2; {} particles, {} steps",
+                                   1e6 * r.displacement, 1e3 * r.free_displacement, r.acceleration,
+                                   r.particles, r.steps)});
+    };
+    slide(0, 30);    // frictionless
+    slide(0.3, 30);  // tan 30 = 0.58 > 0.3: slides at g (sin - 0.3 cos)
+    held(
+        "without the wall viscosity, held at mu 0.3 on a 10 degree slope (tan 10 < 0.3): its "
+        "slide against a frictionless one",
+        0.3, 10, false);
+    // The paper's solid-wall pairs in eq. 6's viscous sum: Pi acts on every sample the particle
+    // moves towards, ahead of it as well as below, so it is a no-slip drag (the paper's intent).
+    held(
+        "with the paper's wall viscosity and mu 0, held on a 30 degree slope (no-slip): its "
+        "slide against a frictionless one",
+        0, 30, true);
+    return out;
+}
+
 std::vector<CaseResult> validate_solids(CaseSize size) {
     std::vector<CaseResult> out;
     for (auto&& group :
@@ -704,7 +802,8 @@ std::vector<CaseResult> validate_solids(CaseSize size) {
                                                            plastic_squeeze_case(size, true),
                                                            plastic_squeeze_case(size, false, true)};
                         }),
-          guarded_cases("brittle bar", [&] { return brittle_bar_cases(size); })})
+          guarded_cases("brittle bar", [&] { return brittle_bar_cases(size); }),
+          guarded_cases("sliding block", [&] { return friction_cases(size); })})
         out.insert(out.end(), group.begin(), group.end());
     return out;
 }

@@ -26,6 +26,8 @@ struct SolidMaterial {
     double flaw_density = 0;     // k, m^-3
     double weibull_modulus = 9;  // m
     double crack_speed = 0;      // C_g, m/s
+    // Coulomb friction against walls (physics/wall_friction.hpp): 0, the paper's, is frictionless.
+    double wall_friction = 0;  // mu
 
     bool plastic() const { return std::isfinite(yield_stress); }
     bool brittle() const { return flaw_density > 0; }
