@@ -342,6 +342,29 @@ inline void wall_artificial_viscosity_terms(const Vec3 v_i, double rho_i, double
     }
 }
 
+// The same viscosity on the sample's normal alone (RateSettings::solid_wall_viscosity_normal):
+// with d = r_ik . n_k, the pair's v . r is (v_ik . n_k) d and r is d n_k, so that Pi damps the
+// approach and the rebound of the contact and leaves sliding to the wall friction. The factor of
+// d n_k in the acceleration.
+inline void wall_normal_viscosity_terms(const Vec3 v_i, double rho_i, double rho0_i, double dx,
+                                        double h, double c, double eta2, ArtificialViscosity av,
+                                        const std::uint32_t* kk, std::size_t len,
+                                        const Vec3* velocity, const Vec3* normal,
+                                        const double* area, const PairBlock& b, double* factor) {
+    const double rho_ab = 0.5 * (rho_i + rho0_i);
+#pragma omp simd
+    for (std::size_t k = 0; k < len; ++k) {
+        const double m_k = rho0_i * area[kk[k]] * dx;
+        const Vec3 vk = velocity[kk[k]], nk = normal[kk[k]];
+        const double d = b.rx[k] * nk.x + b.ry[k] * nk.y + b.rz[k] * nk.z;
+        const double v_dot_r =
+            ((v_i.x - vk.x) * nk.x + (v_i.y - vk.y) * nk.y + (v_i.z - vk.z) * nk.z) * d;
+        const double mu = v_dot_r < 0 ? h * v_dot_r / (b.r2[k] + eta2) : 0.0;
+        const double pi = (-av.alpha * c * mu + av.beta * mu * mu) / rho_ab;
+        factor[k] = -(m_k * pi * b.F[k]);
+    }
+}
+
 // The first eight values of a block of neighbours' pair states (position, velocity, P / rho^2,
 // rho: RateWorkspace::PairState's leading 64 bytes), one array per value, so that the pair
 // loop reads them as contiguous vectors instead of assembling each lane from a scalar load.
@@ -768,8 +791,9 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
             }
             // This particle's reaction on the current wall body: the force F = -m_i sum_k a_k
             // and its moment about the origin, sum_k x_k x F_k = x_i x F - sum_k r_ik x F_k
-            // (moved to the body's torque point when added). Only the penalty's F_k are off the
-            // line r_ik, so body_moment sums - r_ik x F_k = r_ik x m_i a_k over them alone. It is
+            // (moved to the body's torque point when added). Only the penalty's, the friction's
+            // and the normal wall viscosity's F_k are off the line r_ik, so body_moment sums
+            // - r_ik x F_k = r_ik x m_i a_k over them alone. It is
             // added to the thread's totals once per body and particle: a write per pair would
             // bounce the totals' cache line between the threads.
             std::uint32_t body = UINT32_MAX;
@@ -805,7 +829,11 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                 if (wall_viscosity > 0)
                     wall_viscous_terms(si.v, si.rho, rho0_i, dx, xi * wall_viscosity, eta2, kk, len,
                                        wall_v, wall_area, blk, wall_viscous);
-                if (solid_wall_av)
+                if (solid_wall_av && s.solid_wall_viscosity_normal)
+                    wall_normal_viscosity_terms(si.v, si.rho, rho0_i, dx, h, ti.sound_speed, eta2,
+                                                av, kk, len, wall_v, w.normal.data(), wall_area,
+                                                blk, wall_viscous);
+                else if (solid_wall_av)
                     wall_artificial_viscosity_terms(si.v, si.rho, rho0_i, dx, h, ti.sound_speed,
                                                     eta2, av, kk, len, wall_v, wall_area, blk,
                                                     wall_viscous);
@@ -880,10 +908,16 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
                     // The fluid's is weighted by the sample's normal distance: the sheet then pulls
                     // as the half space behind it (physics/viscous_normalisation.hpp).
                     if (wall_viscosity > 0) a_wall += (wall_viscous[kb] * wall_weight(d)) * r;
-                    if (solid_wall_av) a_wall += wall_viscous[kb] * r;
-                    // The heat of Pi against the wall: minus its power in the relative motion.
-                    if (solid_wall_av)
-                        acc.heating -= si.m * wall_viscous[kb] * dot(si.v - wall_v[k], r);
+                    if (solid_wall_av) {
+                        // Along r, or along d n_k on the normal alone; its heat is minus its power
+                        // in the relative motion.
+                        const Vec3 along = s.solid_wall_viscosity_normal ? d * nk : r;
+                        a_wall += wall_viscous[kb] * along;
+                        acc.heating -= si.m * wall_viscous[kb] * dot(si.v - wall_v[k], along);
+                        // Off the line r_ik on the normal alone: its moment, as the penalty's.
+                        if (s.solid_wall_viscosity_normal)
+                            body_moment += cross(r, (si.m * wall_viscous[kb]) * along);
+                    }
                     body_acceleration += a_wall;
                 }
             }

@@ -100,8 +100,9 @@ struct RateSettings {
     bool shepard_stress = false;
     // Bonded pairs' stress forces made torque-free (physics/solid/torque_free_stress.hpp).
     bool torque_free_stress = false;
-    double solid_xsph = 0;             // XSPH epsilon over bonded solid pairs; 0 off
-    bool solid_wall_viscosity = true;  // solid-wall pairs in the artificial viscosity sum
+    double solid_xsph = 0;                     // XSPH epsilon over bonded solid pairs; 0 off
+    bool solid_wall_viscosity = true;          // solid-wall pairs in the artificial viscosity sum
+    bool solid_wall_viscosity_normal = false;  // ... on the samples' normals alone (rates.cpp)
     double time_step = 0;  // the step's dt: wall friction's drag limit (wall_friction.hpp)
     // Bonded pairs in total Lagrangian form (SolidView::bond_*), not in this pass.
     bool total_lagrangian = false;
@@ -122,7 +123,8 @@ struct Rates {
     double penalty_stiffness = 0;
     // The power (W) that Monaghan's artificial viscosity takes out of the solids' motion, in their
     // pairs with each other and with walls: sum over pairs of m_a m_b Pi_ab v_ab . grad_a W_ab,
-    // >= 0 (Monaghan 1992 eq. 4.5's heating; Gray et al. 2001 keep it as thermal energy).
+    // >= 0 (Monaghan 1992 eq. 4.5's heating; Gray et al. 2001 keep it as thermal energy), and
+    // wall friction's, -m_a a_f . v_t (wall_friction.hpp).
     double artificial_viscosity_heating = 0;
 };
 

@@ -231,9 +231,10 @@ struct SceneConfig {
     bool shepard_stress = false;           // bonded pairs' stress over Shepard sums (rates.hpp)
     bool torque_free_stress = false;       // no net torque from a stress (torque_free_stress.hpp)
     double solid_xsph = 0;                 // XSPH epsilon over bonded solid pairs; 0 off
-    bool total_lagrangian = false;  // bonded pairs over the t = 0 bonds (total_lagrangian.hpp)
-    double hourglass = 0.1;         // Ganzenmueller's alpha, with total_lagrangian
-    bool wall_viscosity = true;     // solid-wall pairs in the artificial viscosity (paper)
+    bool total_lagrangian = false;       // bonded pairs over the t = 0 bonds (total_lagrangian.hpp)
+    double hourglass = 0.1;              // Ganzenmueller's alpha, with total_lagrangian
+    bool wall_viscosity = true;          // solid-wall pairs in the artificial viscosity (paper)
+    bool wall_viscosity_normal = false;  // ... on the samples' normals alone (beyond the paper)
     double solid_min_density_ratio = 0.5;  // solid densities kept above this times rho0; 0 off
     int fragment_min_particles = 5;
 

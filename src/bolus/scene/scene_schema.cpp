@@ -883,6 +883,12 @@ Table build_scene_schema() {
                              "against sliding (a gel block stays on a 30 degree slope). Off, "
                              "the contact is frictionless unless the material sets "
                              "`wall_friction`."));
+    add(solid, s::boolean("wall_viscosity_normal")
+                   .with_default(d.wall_viscosity_normal)
+                   .describe("With `wall_viscosity`, the solid-wall artificial viscosity sees only "
+                             "the normal parts of the pair's velocity and separation (beyond the "
+                             "paper): it damps a food's approach to a tooth and its rebound, and "
+                             "leaves sliding to the material's `wall_friction`."));
     add(solid, s::boolean("gradient_correction")
                    .with_default(d.gradient_correction)
                    .describe("Correct the SPH velocity gradient of eqs. 11-12 so that it is exact "
@@ -1110,6 +1116,7 @@ class Converter {
         c.total_lagrangian = sn.boolean("total_lagrangian");
         c.hourglass = sn.number("hourglass");
         c.wall_viscosity = sn.boolean("wall_viscosity");
+        c.wall_viscosity_normal = sn.boolean("wall_viscosity_normal");
         c.solid_min_density_ratio = sn.number("min_density_ratio");
         c.fragment_min_particles = static_cast<int>(sn.integer("fragment_min_particles"));
 

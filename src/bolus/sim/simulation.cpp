@@ -177,6 +177,7 @@ Simulation::Simulation(SceneConfig scene) : scene_(expand_mouth(std::move(scene)
     settings_.torque_free_stress = s.torque_free_stress && !s.total_lagrangian;  // TL bonds: apart
     settings_.solid_xsph = s.solid_xsph;
     settings_.solid_wall_viscosity = s.wall_viscosity;
+    settings_.solid_wall_viscosity_normal = s.wall_viscosity_normal;
     if (has_solids()) {
         for (const SolidMaterial& m : materials_)
             solid_view_.materials.push_back({m.sound_speed(), m.shear_modulus, m.wall_friction});

@@ -689,7 +689,7 @@ std::vector<CaseResult> brittle_bar_cases(CaseSize size) {
 }
 
 SlidingBlockResult validate_sliding_block(CaseSize size, double friction, double angle_deg,
-                                          bool wall_viscosity) {
+                                          WallViscosity wall_viscosity) {
     const double dx = size == CaseSize::quick ? 1e-3 : 0.5e-3;
     const double g = 9.81, angle = angle_deg * pi / 180;
     // The jelly-bean gel (MODEL.md experiment 2) on a flat mesh floor; gravity tilted by the
@@ -704,7 +704,8 @@ SlidingBlockResult validate_sliding_block(CaseSize size, double friction, double
     s.name = "sliding-block";
     s.source_file = "validation:sliding-block";
     s.spacing = dx;
-    s.wall_viscosity = wall_viscosity;
+    s.wall_viscosity = wall_viscosity != WallViscosity::off;
+    s.wall_viscosity_normal = wall_viscosity == WallViscosity::normal;
     s.gravity = {g * std::sin(angle), 0, -g * std::cos(angle)};
     s.max_speed = 0.5;
     s.domain_min = {-0.02, -0.02, -0.01};
@@ -750,20 +751,23 @@ SlidingBlockResult validate_sliding_block(CaseSize size, double friction, double
 
 std::vector<CaseResult> friction_cases(CaseSize size) {
     std::vector<CaseResult> out;
-    auto slide = [&](double mu, double angle) {
-        const SlidingBlockResult r = validate_sliding_block(size, mu, angle, false);
+    auto option = [](WallViscosity v) {
+        return v == WallViscosity::off ? "without the wall viscosity"
+                                       : "with the wall viscosity on the normal";
+    };
+    auto slide = [&](double mu, double angle, WallViscosity v) {
+        const SlidingBlockResult r = validate_sliding_block(size, mu, angle, v);
         out.push_back(relative(
             "sliding-block",
-            fmt::format("without the wall viscosity, acceleration at mu {} on a {} degree slope vs "
-                        "g (sin - mu cos)",
-                        mu, angle),
+            fmt::format("{}, acceleration at mu {} on a {} degree slope vs g (sin - mu cos)",
+                        option(v), mu, angle),
             r.acceleration, r.coulomb_acceleration, 5,
             fmt::format("{:.4f} m/s^2 against {:.4f}; {} particles, {} steps", r.acceleration,
                         r.coulomb_acceleration, r.particles, r.steps)));
     };
     // The creep against a frictionless slide over the same time, in per cent.
-    auto held = [&](std::string quantity, double mu, double angle, bool wall_viscosity) {
-        const SlidingBlockResult r = validate_sliding_block(size, mu, angle, wall_viscosity);
+    auto held = [&](std::string quantity, double mu, double angle, WallViscosity v) {
+        const SlidingBlockResult r = validate_sliding_block(size, mu, angle, v);
         out.push_back({"sliding-block", std::move(quantity),
                        100 * std::abs(r.displacement) / r.free_displacement, 2, "%",
                        fmt::format("moved {:.2f} um in 0.08 s, frictionless {:.2f} mm; "
@@ -771,18 +775,20 @@ std::vector<CaseResult> friction_cases(CaseSize size) {
                                    1e6 * r.displacement, 1e3 * r.free_displacement, r.acceleration,
                                    r.particles, r.steps)});
     };
-    slide(0, 30);    // frictionless
-    slide(0.3, 30);  // tan 30 = 0.58 > 0.3: slides at g (sin - 0.3 cos)
-    held(
-        "without the wall viscosity, held at mu 0.3 on a 10 degree slope (tan 10 < 0.3): its "
-        "slide against a frictionless one",
-        0.3, 10, false);
+    for (const WallViscosity v : {WallViscosity::off, WallViscosity::normal}) {
+        slide(0, 30, v);    // frictionless
+        slide(0.3, 30, v);  // tan 30 = 0.58 > 0.3: slides at g (sin - 0.3 cos)
+        held(fmt::format("{}, held at mu 0.3 on a 10 degree slope (tan 10 < 0.3): its slide "
+                         "against a frictionless one",
+                         option(v)),
+             0.3, 10, v);
+    }
     // The paper's solid-wall pairs in eq. 6's viscous sum: Pi acts on every sample the particle
     // moves towards, ahead of it as well as below, so it is a no-slip drag (the paper's intent).
     held(
         "with the paper's wall viscosity and mu 0, held on a 30 degree slope (no-slip): its "
         "slide against a frictionless one",
-        0, 30, true);
+        0, 30, WallViscosity::paper);
     return out;
 }
 

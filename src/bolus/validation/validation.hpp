@@ -112,8 +112,8 @@ SceneConfig pulled_bar_scene(const SolidMaterial& material, double dx, double le
 
 // A block of the jelly-bean gel (8 x 8 x 4 mm) on a flat mesh floor under gravity tilted by
 // `angle_deg`, with Coulomb friction `friction` against it (physics/wall_friction.hpp) and the
-// solid-wall pairs in the artificial viscosity or not (`wall_viscosity`), from t = 0.02 s (the
-// drop onto the penalty rung down) to 0.1 s.
+// solid-wall pairs in the artificial viscosity or not, or on the normal alone, from t = 0.02 s
+// (the drop onto the penalty rung down) to 0.1 s.
 struct SlidingBlockResult {
     double acceleration = 0;          // along the slope, the slope of the mean velocity
     double coulomb_acceleration = 0;  // g (sin - mu cos), or 0 where friction holds it
@@ -122,8 +122,9 @@ struct SlidingBlockResult {
     std::size_t particles = 0;
     long long steps = 0;
 };
+enum class WallViscosity { off, paper, normal };  // solid_numerics.wall_viscosity(_normal)
 SlidingBlockResult validate_sliding_block(CaseSize size, double friction, double angle_deg,
-                                          bool wall_viscosity);
+                                          WallViscosity wall_viscosity);
 
 // Gray et al.'s oscillating plate at tip speed V_f c0.
 struct PlateResult {
@@ -143,8 +144,9 @@ CaseResult elastic_squeeze_case(CaseSize size,
 CaseResult plastic_squeeze_case(CaseSize size, bool shepard_stress = false,
                                 bool total_lagrangian = false);  // F vs sigma_y A0 L0/L
 std::vector<CaseResult> brittle_bar_cases(CaseSize size);        // load vs k, pieces, same seed
-// Without the wall viscosity: slides at mu 0 and 0.3 on 30 degrees (acceleration within 5 %),
-// held at 0.3 on 10 degrees; with it (the paper's), held at mu 0 on 30 degrees.
+// Without the wall viscosity and with it on the normal alone: slides at mu 0 and 0.3 on 30
+// degrees (acceleration within 5 %), held at 0.3 on 10 degrees; with the paper's, held at mu 0 on
+// 30 degrees.
 std::vector<CaseResult> friction_cases(CaseSize size);
 std::vector<CaseResult> validate_solids(CaseSize size);
 
