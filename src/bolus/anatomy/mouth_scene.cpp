@@ -58,6 +58,16 @@ void for_each_food(SceneConfig& scene, F&& f) {
     }
 }
 
+// Adds a rigid motion's velocity field at time t to a body's initial one: with the body's
+// v0 + w1 x (x - c1) and the motion's v2 + w2 x (x - c2), the sum is
+// (v0 + v2 + w2 x (c1 - c2)) + (w1 + w2) x (x - c1).
+void add_rigid_velocity(SolidConfig& solid, const RigidMotion& motion, double t) {
+    const Vec3 w2 = motion.angular_velocity(t);
+    const Vec3 c1 = solid.rotation_center;
+    solid.initial_velocity += motion.velocity_of(c1, t);  // v2 + w2 x (c1 - c2)
+    solid.angular_velocity += w2;
+}
+
 // The food's mesh in its own frame, turned; meshed at half the particle spacing (finer than
 // the fill can resolve) unless the food is small enough for the default to be coarser.
 TriangleMesh food_mesh(const ShapeConfig& region, double spacing) {
@@ -246,6 +256,10 @@ SceneConfig expand_mouth(SceneConfig scene) {
         transform(mesh, 1.0, at);
         region.generated_mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
     });
+    if (mc.food_moves_with_jaw)
+        for (SolidConfig& solid : scene.solids)
+            if (solid.region.kind == ShapeConfig::Kind::food && solid.region.food_site != "none")
+                add_rigid_velocity(solid, jaw_motion, 0);
     return scene;
 }
 

@@ -166,6 +166,8 @@ struct MouthConfig {
     enum class Jaw { still, bite, chew, keyframes };
     Jaw jaw = Jaw::still;
     double bite_duration = 0.8;  // s
+    // A food placed at a site starts moving with the jaw (its rigid velocity there at t = 0).
+    bool food_moves_with_jaw = false;
     double chew_vertical = 4e-3, chew_anteroposterior = 1.5e-3, chew_mediolateral = 0.5e-3;
     double chew_period = 1;    // s
     double chew_stop_gap = 0;  // m, short of occlusion at each closure

@@ -441,6 +441,13 @@ Table mouth_table() {
                            .with_unit("s")
                            .above(0)
                            .describe("How long the bite takes to close."));
+    t.params.push_back(
+        s::boolean("food_moves_with_jaw")
+            .with_default(d.food_moves_with_jaw)
+            .describe("A food placed at a `site` (on the lower teeth) starts with the jaw's "
+                      "velocity there, added to its own: resting on the teeth it moves with "
+                      "them, and the closing jaw does not strike it at t = 0 (with gravity off, "
+                      "nothing else would keep it on them)."));
     t.params.push_back(s::number("chew_vertical")
                            .with_default(d.chew_vertical)
                            .with_unit("m")
@@ -1412,6 +1419,7 @@ class Converter {
         m.gape_deg = r.number("gape");
         m.jaw = value_of(jaw_kinds, r.string("jaw"));
         m.bite_duration = r.number("bite_duration");
+        m.food_moves_with_jaw = r.boolean("food_moves_with_jaw");
         m.chew_vertical = r.number("chew_vertical");
         m.chew_anteroposterior = r.number("chew_anteroposterior");
         m.chew_mediolateral = r.number("chew_mediolateral");
