@@ -8,7 +8,9 @@
 //
 // The cut needs the scene's incisal clearance of 0.3 mm (scenes/paper/jelly-bean-bite.toml):
 // through the mouth's default 1 mm, more than the kernel support at these spacings, a strand
-// stays in the gap and keeps the two sides bonded, and the force stays at half its peak.
+// stays in the gap and keeps the two sides bonded, and the force stays at half its peak. With
+// the scene's contact (friction holding the bean in the bite) and failure strain, the strand
+// tears: measured 2026-12-24, a peak of 0.79 N at 0.45 s and two pieces (80 / 20 %) from 0.74 s.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -63,33 +65,29 @@ TEST(PaperBite, CoarseJellyBeanForceRisesPeaksAndFallsAsTheBeanIsCut) {
     EXPECT_EQ(sim.removed_particles(), 0u);
 }
 
-// The paper's K variant (K 3.15 MPa, G = 6/13 K) at resolution factor 3 (1,027 particles): the
-// force rises, peaks and falls to zero as the offset incisal edges turn the bean and cut a piece
-// off it (docs/paper-reproduction.md). About a minute and a half on two free cores.
-TEST(PaperBite, CoarseBeanOfThePapersKVariantIsCutAndTheForceFalls) {
+// The paper's K variant (K 3.15 MPa, G = 6/13 K) at resolution factor 3 (1,039 particles): the
+// scene's contact (Coulomb friction against the teeth, the wall viscosity on the normals alone,
+// the bean moving with the jaw at t = 0) holds the bean between the edges, where the paper's
+// contact let the offset edges push it out of the bite, its force under 0.04 N by 0.62-0.67 s
+// (docs/paper-reproduction.md, "What holds the bean"). Held, the force at 0.7 s is still a large
+// part of its peak. About a minute and a half on two free cores.
+TEST(PaperBite, CoarseBeanOfThePapersKVariantIsHeldInTheBite) {
     SceneConfig scene = load_scene(
         "jelly-bean-bite", {"simulation.resolution_factor=3", "material[0].bulk_modulus=3.15e6",
                             "material[0].shear_modulus=1.454e6"});
     Simulation sim(scene);
     const std::size_t lower = 1;
     ASSERT_EQ(sim.walls().bodies()[lower].name, "lower_teeth");
-    double peak = 0, next = 0, last = 0, lowest_after_peak = 0;
+    double peak = 0, next = 0, at_0_7 = -1;
     while (sim.time() < scene.end_time) {
         sim.step();
         if (sim.time() < next) continue;
         next += 0.005;
-        last = -sim.wall_force()[lower].z;
-        if (last > peak) peak = lowest_after_peak = last;
-        lowest_after_peak = std::min(lowest_after_peak, last);
+        const double force = -sim.wall_force()[lower].z;
+        peak = std::max(peak, force);
+        if (at_0_7 < 0 && sim.time() >= 0.7) at_0_7 = force;
     }
     EXPECT_GT(peak, 0.2);
-    // Falls towards zero once cut; the pieces left between the closed teeth keep a residual
-    // that fluctuates as they settle (0.02-0.06 N after 0.63 s against a peak of 0.395 N,
-    // measured 2026-12-23), so the last probe alone is not the test.
-    EXPECT_LT(lowest_after_peak, 0.1 * peak);
-    EXPECT_LT(last, 0.2 * peak);
-    const Simulation::FragmentReport pieces = sim.update_derived_fields();
-    EXPECT_GE(pieces.count, 2u);
-    EXPECT_GT(pieces.largest_fraction, 0.5);  // cut, not crushed
+    EXPECT_GT(at_0_7, 0.3 * peak) << "peak " << peak;
     EXPECT_EQ(sim.removed_particles(), 0u);
 }

@@ -90,7 +90,7 @@ TEST(MouthScene, TheBiteClosesTheIncisorsAtItsEnd) {
 
 TEST(MouthScene, AFoodMovingWithTheJawStartsWithTheLowerTeethsVelocity) {
     // Each of the bean's particles starts at the velocity the lower teeth have at its place, so
-    // the closing jaw does not strike it; left out, it starts at rest.
+    // the closing jaw does not strike it; without the key, it starts at rest.
     SceneConfig scene = load_scene(
         "jelly-bean-bite", {"simulation.resolution_factor=4", "mouth.food_moves_with_jaw=true"});
     Simulation sim(scene);
@@ -102,7 +102,8 @@ TEST(MouthScene, AFoodMovingWithTheJawStartsWithTheLowerTeethsVelocity) {
     EXPECT_GT(speed, 0.01);  // m/s: 8 degrees in 0.8 s, about 0.1 m from the hinge
     for (std::size_t i = 0; i < x.size(); ++i)
         ASSERT_LT(norm(v[i] - jaw.velocity_of(x[i], 0)), 1e-12 * speed) << i;
-    const Simulation at_rest(load_scene("jelly-bean-bite", {"simulation.resolution_factor=4"}));
+    const Simulation at_rest(load_scene(
+        "jelly-bean-bite", {"simulation.resolution_factor=4", "mouth.food_moves_with_jaw=false"}));
     for (const Vec3& vi : at_rest.particles()[at_rest.fields().velocity]) ASSERT_EQ(norm(vi), 0);
 }
 
