@@ -59,6 +59,16 @@ WallConfig platen(std::string name, Vec3 min, Vec3 max, double speed) {
     return w;
 }
 
+// The jelly-bean gel of MODEL.md's experiment 2, elastic: K 3.15 MPa, G 1.17 MPa, rho 1200.
+SolidMaterial jelly_bean_gel() {
+    SolidMaterial gel;
+    gel.name = "gel";
+    gel.density = 1200;
+    gel.bulk_modulus = 3.15e6;
+    gel.shear_modulus = 1.17e6;
+    return gel;
+}
+
 // The mean z of the particles that started within one spacing of z0 (the specimen's ends, as
 // an extensometer sees them).
 double mean_z(const Simulation& sim, const std::vector<char>& member) {
@@ -98,13 +108,8 @@ CompressionResult validate_compression(CaseSize size, bool plastic, bool shepard
                                        bool total_lagrangian) {
     const double dx = size == CaseSize::quick ? 0.5e-3 : 0.25e-3;
     const double radius = 6e-3, length = 12e-3;
-    // A jelly-bean gel (MODEL.md experiment 2): K 3.15 MPa, G 1.17 MPa, rho 1200, Y 55.2 kPa.
-    SolidMaterial gel;
-    gel.name = "gel";
-    gel.density = 1200;
-    gel.bulk_modulus = 3.15e6;
-    gel.shear_modulus = 1.17e6;
-    if (plastic) gel.yield_stress = 55.2e3;
+    SolidMaterial gel = jelly_bean_gel();
+    if (plastic) gel.yield_stress = 55.2e3;  // the bean's Y
     const double E = gel.youngs_modulus(), A0 = pi * radius * radius;
     // Slow against the bar's wave transit (4 L0 / c_bar = 0.9 ms): 1 % strain per 3 ms elastic.
     const double speed = plastic ? 0.1 : 0.04;
@@ -692,13 +697,9 @@ SlidingBlockResult validate_sliding_block(CaseSize size, double friction, double
                                           WallViscosity wall_viscosity) {
     const double dx = size == CaseSize::quick ? 1e-3 : 0.5e-3;
     const double g = 9.81, angle = angle_deg * pi / 180;
-    // The jelly-bean gel (MODEL.md experiment 2) on a flat mesh floor; gravity tilted by the
-    // angle instead of the floor, so that the slide runs along x.
-    SolidMaterial gel;
-    gel.name = "gel";
-    gel.density = 1200;
-    gel.bulk_modulus = 3.15e6;
-    gel.shear_modulus = 1.17e6;
+    // The jelly-bean gel on a flat mesh floor; gravity tilted by the angle instead of the floor,
+    // so that the slide runs along x.
+    SolidMaterial gel = jelly_bean_gel();
     gel.wall_friction = friction;
     SceneConfig s;
     s.name = "sliding-block";
