@@ -682,6 +682,12 @@ TEST(Rates, BondsApartMatchTheHalfListPass) {
         {"smoothed artificial stress",
          [](RateSettings& s) { s.artificial_stress.smoothed = true; }},
         {"tension-free separation", [](RateSettings& s) { s.tension_free_separation = true; }},
+        {"smoothed artificial stress, Shepard and torque-free stress together",
+         [](RateSettings& s) {
+             s.artificial_stress.smoothed = true;
+             s.shepard_stress = true;
+             s.torque_free_stress = true;
+         }},
     };
     for (KernelKind k : {KernelKind::cubic_spline, KernelKind::wendland_c2})
         for (const Option& option : options) {

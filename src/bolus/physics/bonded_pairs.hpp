@@ -101,6 +101,17 @@ inline double bond_anchor_spacing(double h) {
     return std::ldexp(1.0, std::ilogb(h));
 }
 
+// The fields of a bond record that rates.cpp's bonded neighbourhood sums write: R, the Shepard
+// scale and the spin k.
+inline void set_neighbourhood_fields(RateWorkspace::BondRecord& b,
+                                     const RateWorkspace::SolidState& so, const SymTensor3& R) {
+    const double artificial[6] = {R.xx, R.yy, R.zz, R.xy, R.xz, R.yz};
+    for (int k = 0; k < 6; ++k) b.artificial[k] = static_cast<float>(artificial[k]);
+    b.shepard_scale = static_cast<float>(so.shepard_scale);
+    b.spin[0] = static_cast<float>(so.spin.x), b.spin[1] = static_cast<float>(so.spin.y);
+    b.spin[2] = static_cast<float>(so.spin.z);
+}
+
 // Particle i's bond record from its pair and solid state and its R.
 inline RateWorkspace::BondRecord bond_record(const RateWorkspace::PairState& st,
                                              const RateWorkspace::SolidState& so,
@@ -119,17 +130,42 @@ inline RateWorkspace::BondRecord bond_record(const RateWorkspace::PairState& st,
     b.volume = static_cast<float>(so.volume);
     b.bond = static_cast<float>(so.bond);
     b.sound_speed = static_cast<float>(so.sound_speed);
-    b.shepard_scale = static_cast<float>(so.shepard_scale);
     const double stress[6] = {so.stress.xx, so.stress.yy, so.stress.zz,
                               so.stress.xy, so.stress.xz, so.stress.yz};
-    const double artificial[6] = {R.xx, R.yy, R.zz, R.xy, R.xz, R.yz};
-    for (int k = 0; k < 6; ++k) {
-        b.stress[k] = static_cast<float>(stress[k]);
-        b.artificial[k] = static_cast<float>(artificial[k]);
-    }
-    b.spin[0] = static_cast<float>(so.spin.x), b.spin[1] = static_cast<float>(so.spin.y);
-    b.spin[2] = static_cast<float>(so.spin.z);
+    for (int k = 0; k < 6; ++k) b.stress[k] = static_cast<float>(stress[k]);
+    set_neighbourhood_fields(b, so, R);
     return b;
+}
+
+// Particle i's position in lanes, from its bond record, and its separations r_ib = x_i - x_b
+// from a block of partners' first record lines (anchors a[0..2], offsets a[3..5]).
+struct AnchoredPosition {
+    FloatLanes ax, ay, az, ox, oy, oz, spacing;
+    AnchoredPosition(const RateWorkspace::BondRecord& b, double anchor_spacing)
+        : ax(broadcast_float(b.anchor[0])),
+          ay(broadcast_float(b.anchor[1])),
+          az(broadcast_float(b.anchor[2])),
+          ox(broadcast_float(b.offset[0])),
+          oy(broadcast_float(b.offset[1])),
+          oz(broadcast_float(b.offset[2])),
+          spacing(broadcast_float(anchor_spacing)) {}
+    void separation(const FloatLanes (&a)[float_record_fields], FloatLanes& rx, FloatLanes& ry,
+                    FloatLanes& rz) const {
+        rx = (ax - a[0]) * spacing + (ox - a[3]);
+        ry = (ay - a[1]) * spacing + (oy - a[4]);
+        rz = (az - a[2]) * spacing + (oz - a[5]);
+    }
+};
+
+// The partners of the block of `list` from `start`: the list itself, or where fewer than
+// float_lane_count are left, `tail` holding them and i in the lanes left out.
+inline const std::uint32_t* block_partners(std::span<const std::uint32_t> list, std::size_t start,
+                                           std::size_t i, std::uint32_t (&tail)[float_lane_count]) {
+    const std::size_t len = std::min<std::size_t>(float_lane_count, list.size() - start);
+    if (len == float_lane_count) return list.data() + start;
+    for (std::size_t q = 0; q < float_lane_count; ++q)
+        tail[q] = q < len ? list[start + q] : static_cast<std::uint32_t>(i);
+    return tail;
 }
 
 // The sums of particle i over `list` (its partners of the same body), i intact or not, from
@@ -150,14 +186,10 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
         return out;
     }
     const BondRecord& bi = record[i];
-    const L ax_i = broadcast_float(bi.anchor[0]), ay_i = broadcast_float(bi.anchor[1]),
-            az_i = broadcast_float(bi.anchor[2]);
-    const L ox_i = broadcast_float(bi.offset[0]), oy_i = broadcast_float(bi.offset[1]),
-            oz_i = broadcast_float(bi.offset[2]);
+    const AnchoredPosition x_i(bi, s.anchor_spacing);
     const L vx_i = broadcast_float(bi.v[0]), vy_i = broadcast_float(bi.v[1]),
             vz_i = broadcast_float(bi.v[2]);
     const L rho_i = broadcast_float(bi.rho), c_i = broadcast_float(bi.sound_speed);
-    const L spacing = broadcast_float(s.anchor_spacing);
     const L cutoff2 = broadcast_float(s.cutoff2), eta2 = broadcast_float(s.eta2);
     const L r_min = broadcast_float(1e-9 * s.h);  // keeps 1 / r finite for coincident particles
     const float h = static_cast<float>(s.h), alpha = static_cast<float>(s.viscosity.alpha),
@@ -205,12 +237,7 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
     for (std::size_t start = 0; start < list.size(); start += lanes) {
         const std::size_t len = std::min(lanes, list.size() - start);
         std::uint32_t tail[lanes];
-        const std::uint32_t* jj = list.data() + start;
-        if (len < lanes) {
-            for (std::size_t q = 0; q < lanes; ++q)
-                tail[q] = q < len ? jj[q] : static_cast<std::uint32_t>(i);  // i: a lane left out
-            jj = tail;
-        }
+        const std::uint32_t* const jj = block_partners(list, start, i, tail);
         // The fourth line is read only under the flags that load it, which GCC cannot tell (a
         // false -Wmaybe-uninitialized).
 #pragma GCC diagnostic push
@@ -221,9 +248,8 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
         load_transposed(base + line, sizeof(BondRecord), jj, b);      // v, V, sigma / rho^2
         load_transposed(base + 2 * line, sizeof(BondRecord), jj, t);  // sigma / rho^2, R
         if (fourth_line) load_transposed(base + 3 * line, sizeof(BondRecord), jj, e);
-        const L rx = (ax_i - a[0]) * spacing + (ox_i - a[3]);
-        const L ry = (ay_i - a[1]) * spacing + (oy_i - a[4]);
-        const L rz = (az_i - a[2]) * spacing + (oz_i - a[5]);
+        L rx, ry, rz;
+        x_i.separation(a, rx, ry, rz);
         const L vx = vx_i - b[0], vy = vy_i - b[1], vz = vz_i - b[2];
         const L rho_j = a[6];
         const L r2 = rx * rx + ry * ry + rz * rz;
@@ -299,6 +325,91 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
         for (int y = 0; y < 3; ++y) out.velocity_gradient(x, y) = lane_sum(g[x][y]);
     out.moment = {lane_sum(mxx), lane_sum(myy), lane_sum(mzz),
                   lane_sum(mxy), lane_sum(mxz), lane_sum(myz)};
+    return out;
+}
+
+// What neighbourhood_sums reads of the pass and of this evaluation.
+struct NeighbourhoodSettings {
+    double cutoff2 = 0, anchor_spacing = 0, inverse_w_dx = 0;
+    int exponent = 4;
+    bool smoothed_stress = false;    // sum_b V_b W_ab sigma_b / rho_b^2
+    bool torque_free = false;        // B_a = sum_b m_b F r (x) r
+    bool artificial_moment = false;  // C_a = sum_b m_b F f r (x) r, for i (torque_free)
+    bool any_broken = false;         // else every listed partner of an intact particle is bonded
+};
+
+// The sums of rates.cpp's bonded_neighbourhood_sums for intact particle i over its bonded
+// partners in `list` (the same body), its own term left out: the Shepard weight sum_b V_b W_ab,
+// with smoothed_stress the weighted sum of sigma_b / rho_b^2, with torque_free the moments B and
+// C of torque_free_stress.hpp. From the bond records' first lines (the position, mass, volume
+// and sigma / rho^2; the bond key where a particle is broken), float_lane_count partners at a
+// time, in single precision as bond_sums, added across the lanes in double.
+template <SmoothingKernel K>
+RateWorkspace::NeighbourhoodSums neighbourhood_sums(const K kernel, std::size_t i,
+                                                    std::span<const std::uint32_t> list,
+                                                    const RateWorkspace::BondRecord* record,
+                                                    const NeighbourhoodSettings& s) {
+    using BondRecord = RateWorkspace::BondRecord;
+    using L = FloatLanes;
+    constexpr std::size_t lanes = float_lane_count;
+    const BondRecord& bi = record[i];
+    const AnchoredPosition x_i(bi, s.anchor_spacing);
+    const L cutoff2 = broadcast_float(s.cutoff2);
+    const L zero{}, bond_i = broadcast_float(bi.bond);
+    const L r_min = broadcast_float(1e-9 * kernel.support());  // 1 / r finite for a coincidence
+    const bool smoothed = s.smoothed_stress, torque_free = s.torque_free,
+               artificial = s.artificial_moment, any_broken = s.any_broken;
+    const FloatLaneBits lane_index = float_lane_indices();
+    L weight{}, stress[6] = {}, moment[6] = {}, artificial_moment[6] = {};
+    constexpr std::size_t line = 32;  // bytes: the records' lines
+    const char* const base = reinterpret_cast<const char*>(record);
+    for (std::size_t start = 0; start < list.size(); start += lanes) {
+        const std::size_t len = std::min(lanes, list.size() - start);
+        std::uint32_t tail[lanes];
+        const std::uint32_t* const jj = block_partners(list, start, i, tail);
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+        L a[float_record_fields], b[float_record_fields], t[float_record_fields],
+            e[float_record_fields];
+        load_transposed(base, sizeof(BondRecord), jj, a);         // anchor, offset, rho, m
+        load_transposed(base + line, sizeof(BondRecord), jj, b);  // v, V, sigma / rho^2
+        if (smoothed) load_transposed(base + 2 * line, sizeof(BondRecord), jj, t);
+        if (any_broken) load_transposed(base + 3 * line, sizeof(BondRecord), jj, e);
+        L rx, ry, rz;
+        x_i.separation(a, rx, ry, rz);
+        const L r2 = rx * rx + ry * ry + rz * rz;
+        FloatLaneBits inside = (lane_index < static_cast<int>(len)) & (r2 < cutoff2);
+        if (any_broken) inside &= e[0] == bond_i;
+        if (!any_float_lane(inside)) continue;
+        const L root = lane_sqrt(r2);
+        const L r = root > r_min ? root : r_min;
+        const L W = inside ? kernel.value_branchless(r) : zero;
+        const L vw = b[3] * W;  // V_b W_ab
+        weight += vw;
+        if (smoothed) {
+            const L sb[6] = {b[4], b[5], b[6], b[7], t[0], t[1]};
+            for (int k = 0; k < 6; ++k) stress[k] += vw * sb[k];
+        }
+        if (torque_free) {
+            const L mF = inside ? a[7] * kernel.gradient_factor_branchless(r) : zero;
+            const L rr[6] = {rx * rx, ry * ry, rz * rz, rx * ry, rx * rz, ry * rz};
+            for (int k = 0; k < 6; ++k) moment[k] += mF * rr[k];
+            if (artificial) {
+                const L mFf = mF * artificial_stress_factor(W, s.inverse_w_dx, s.exponent);
+                for (int k = 0; k < 6; ++k) artificial_moment[k] += mFf * rr[k];
+            }
+        }
+#pragma GCC diagnostic pop
+    }
+    auto tensor = [](const L(&c)[6]) {
+        return SymTensor3{lane_sum(c[0]), lane_sum(c[1]), lane_sum(c[2]),
+                          lane_sum(c[3]), lane_sum(c[4]), lane_sum(c[5])};
+    };
+    RateWorkspace::NeighbourhoodSums out;
+    out.weight = lane_sum(weight);
+    if (smoothed) out.stress = tensor(stress);
+    if (torque_free) out.moment = tensor(moment);
+    if (artificial) out.artificial_moment = tensor(artificial_moment);
     return out;
 }
 

@@ -150,6 +150,17 @@ inline void kernel_terms(const K kern, const Vec3& xi, const std::uint32_t* jj, 
 //   spread, not exactly.
 constexpr double max_shepard_scale = 1.3;
 
+// Every particle's bond record (bonded_pairs.hpp).
+void write_bond_records(const std::vector<RateWorkspace::PairState>& state,
+                        const std::vector<RateWorkspace::SolidState>& solid,
+                        const std::vector<SymTensor3>& artificial, double anchor_spacing,
+                        std::vector<RateWorkspace::BondRecord>& records) {
+    records.resize(state.size());
+    parallel_for(state.size(), [&](std::size_t i) {
+        records[i] = bond_record(state[i], solid[i], artificial[i], anchor_spacing);
+    });
+}
+
 // Calls bond(j, k) for each partner j of particle i in `list` that lies within the support and
 // is bonded to i, its kernel terms in lane k of `blk`. Reads only the bond keys of `solid`.
 template <bool Periodic, SmoothingKernel K, class Bond>
@@ -178,7 +189,7 @@ void bonded_neighbourhood_sums(const K kernel, const NeighbourLists& pairs,
                                const std::vector<RateWorkspace::PairState>& state,
                                const PeriodicBox& box, double support2, bool smoothed_stress,
                                const ArtificialStress& artificial_settings, bool shepard_stress,
-                               bool torque_free, double inverse_w_dx,
+                               bool torque_free, double inverse_w_dx, double anchor_spacing,
                                std::vector<RateWorkspace::SolidState>& solid,
                                std::vector<SymTensor3>& artificial, RateWorkspace& work) {
     const std::size_t n = solid.size();
@@ -206,34 +217,27 @@ void bonded_neighbourhood_sums(const K kernel, const NeighbourLists& pairs,
         }
     };
     if (within) {
-        // finish() writes only i's R, tensile flag, Shepard scale and spin, which no other
-        // particle's sums read.
+        // From the bond records' first lines, written before this pass (bonded_pairs.hpp,
+        // neighbourhood_sums). finish() writes only i's R, tensile flag, Shepard scale and spin,
+        // which no other particle's sums read; the records take them after the pass.
+        NeighbourhoodSettings lanes;
+        lanes.cutoff2 = support2;
+        lanes.anchor_spacing = anchor_spacing;
+        lanes.inverse_w_dx = inverse_w_dx;
+        lanes.exponent = exponent;
+        lanes.smoothed_stress = smoothed_stress;
+        lanes.torque_free = torque_free;
+        lanes.any_broken = std::any_of(solid.begin(), solid.end(),
+                                       [](const auto& t) { return !t.fluid && !(t.bond >= 0); });
+        const RateWorkspace::BondRecord* const records = work.bond_records.data();
         parallel_for_dynamic(n, 256, [&](std::size_t i) {
             const RateWorkspace::SolidState ti = solid[i];
             if (!(ti.bond >= 0)) return;
-            Sums total;
+            NeighbourhoodSettings s_i = lanes;
+            s_i.artificial_moment = with_artificial && (smoothed_stress || ti.tensile);
+            Sums total = neighbourhood_sums(kernel, i, within->of(i), records, s_i);
             if (smoothed_stress) total.stress += (ti.volume * w0) * ti.stress;
             total.weight += ti.volume * w0;
-            const bool artificial_i = with_artificial && (smoothed_stress || ti.tensile);
-            PairBlock blk;
-            for_each_bond<false>(
-                kernel, i, within->of(i), state, solid, box, support2, blk,
-                [&](std::uint32_t j, std::size_t k) {
-                    const double W = blk.W[k], volume_j = solid[j].volume;
-                    if (smoothed_stress) total.stress += (volume_j * W) * solid[j].stress;
-                    total.weight += volume_j * W;
-                    if (torque_free) {
-                        const double rx = blk.rx[k], ry = blk.ry[k], rz = blk.rz[k];
-                        const SymTensor3 rr{rx * rx, ry * ry, rz * rz, rx * ry, rx * rz, ry * rz};
-                        const double F = blk.F[k];
-                        total.moment += (state[j].m * F) * rr;
-                        if (artificial_i)
-                            total.artificial_moment +=
-                                (state[j].m * F *
-                                 artificial_stress_factor(W, inverse_w_dx, exponent)) *
-                                rr;
-                    }
-                });
             finish(i, total);
         });
         return;
@@ -519,14 +523,23 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     });
     std::vector<RateWorkspace::Accumulator>& sums = work.sums;
     sums.resize(threads);
+    bool neighbourhood_sums_first = false;  // the bond records written before the sums
     if constexpr (Solids) {
         prepare_solid_state(p, sv, s, work.solid, work.artificial_stress);
         const bool smoothed = s.artificial_stress.coefficient > 0 && s.artificial_stress.smoothed;
-        if (smoothed || s.shepard_stress || s.torque_free_stress)
+        neighbourhood_sums_first = smoothed || s.shepard_stress || s.torque_free_stress;
+        if (neighbourhood_sums_first) {
+            // With the bonds apart the sums read the bond records, written here; the fields the
+            // sums give are added to them below.
+            if (apart)
+                write_bond_records(state, work.solid, work.artificial_stress,
+                                   bond_anchor_spacing(s.h), work.bond_records);
             bonded_neighbourhood_sums<Periodic>(
                 kernel, pairs, apart ? split.within : nullptr, state, s.box, support2, smoothed,
                 s.artificial_stress, s.shepard_stress, s.torque_free_stress,
-                1 / kernel.value(s.spacing), work.solid, work.artificial_stress, work);
+                1 / kernel.value(s.spacing), bond_anchor_spacing(s.h), work.solid,
+                work.artificial_stress, work);
+        }
     }
     const RateWorkspace::SolidState* const solid = work.solid.data();
     const SymTensor3* const artificial = work.artificial_stress.data();
@@ -960,11 +973,13 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         bond.tension_free_separation = tension_free_separation;
         bond.anchor_spacing = bond_anchor_spacing(h);
         work.bond_heating.assign(n, 0.0);
-        work.bond_records.resize(n);
-        parallel_for(n, [&](std::size_t i) {
-            work.bond_records[i] =
-                bond_record(state[i], solid[i], artificial[i], bond.anchor_spacing);
-        });
+        if (neighbourhood_sums_first)
+            parallel_for(n, [&](std::size_t i) {
+                set_neighbourhood_fields(work.bond_records[i], solid[i], artificial[i]);
+            });
+        else
+            write_bond_records(state, work.solid, work.artificial_stress, bond.anchor_spacing,
+                               work.bond_records);
     }
 
     // Add the thread buffers in thread order (and with the bonds apart, each particle's bonds).
