@@ -168,6 +168,22 @@ inline const std::uint32_t* block_partners(std::span<const std::uint32_t> list, 
     return tail;
 }
 
+// The record lines of a block of partners, each transposed into one vector per field
+// (core/lanes.hpp): the first two always, the third and the fourth where asked.
+inline void load_bond_lines(const RateWorkspace::BondRecord* record, const std::uint32_t* jj,
+                            bool third, bool fourth, FloatLanes (&a)[float_record_fields],
+                            FloatLanes (&b)[float_record_fields],
+                            FloatLanes (&t)[float_record_fields],
+                            FloatLanes (&e)[float_record_fields]) {
+    constexpr std::size_t line = 32;  // bytes: the records' lines
+    constexpr std::size_t stride = sizeof(RateWorkspace::BondRecord);
+    const char* const base = reinterpret_cast<const char*>(record);
+    load_transposed(base, stride, jj, a);                         // anchor, offset, rho, m
+    load_transposed(base + line, stride, jj, b);                  // v, V, sigma / rho^2
+    if (third) load_transposed(base + 2 * line, stride, jj, t);   // sigma / rho^2, R
+    if (fourth) load_transposed(base + 3 * line, stride, jj, e);  // bond, c, Shepard, spin
+}
+
 // The sums of particle i over `list` (its partners of the same body), i intact or not, from
 // the bond records (and, for a broken pair, the double-precision states).
 template <SmoothingKernel K>
@@ -232,8 +248,6 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
         }
         blocks = 0;
     };
-    constexpr std::size_t line = 32;  // bytes: the records' lines
-    const char* const base = reinterpret_cast<const char*>(record);
     for (std::size_t start = 0; start < list.size(); start += lanes) {
         const std::size_t len = std::min(lanes, list.size() - start);
         std::uint32_t tail[lanes];
@@ -244,10 +258,7 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
         L a[float_record_fields], b[float_record_fields], t[float_record_fields],
             e[float_record_fields];
-        load_transposed(base, sizeof(BondRecord), jj, a);             // anchor, offset, rho, m
-        load_transposed(base + line, sizeof(BondRecord), jj, b);      // v, V, sigma / rho^2
-        load_transposed(base + 2 * line, sizeof(BondRecord), jj, t);  // sigma / rho^2, R
-        if (fourth_line) load_transposed(base + 3 * line, sizeof(BondRecord), jj, e);
+        load_bond_lines(record, jj, true, fourth_line, a, b, t, e);
         L rx, ry, rz;
         x_i.separation(a, rx, ry, rz);
         const L vx = vx_i - b[0], vy = vy_i - b[1], vz = vz_i - b[2];
@@ -361,8 +372,6 @@ RateWorkspace::NeighbourhoodSums neighbourhood_sums(const K kernel, std::size_t 
                artificial = s.artificial_moment, any_broken = s.any_broken;
     const FloatLaneBits lane_index = float_lane_indices();
     L weight{}, stress[6] = {}, moment[6] = {}, artificial_moment[6] = {};
-    constexpr std::size_t line = 32;  // bytes: the records' lines
-    const char* const base = reinterpret_cast<const char*>(record);
     for (std::size_t start = 0; start < list.size(); start += lanes) {
         const std::size_t len = std::min(lanes, list.size() - start);
         std::uint32_t tail[lanes];
@@ -371,10 +380,7 @@ RateWorkspace::NeighbourhoodSums neighbourhood_sums(const K kernel, std::size_t 
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
         L a[float_record_fields], b[float_record_fields], t[float_record_fields],
             e[float_record_fields];
-        load_transposed(base, sizeof(BondRecord), jj, a);         // anchor, offset, rho, m
-        load_transposed(base + line, sizeof(BondRecord), jj, b);  // v, V, sigma / rho^2
-        if (smoothed) load_transposed(base + 2 * line, sizeof(BondRecord), jj, t);
-        if (any_broken) load_transposed(base + 3 * line, sizeof(BondRecord), jj, e);
+        load_bond_lines(record, jj, smoothed, any_broken, a, b, t, e);
         L rx, ry, rz;
         x_i.separation(a, rx, ry, rz);
         const L r2 = rx * rx + ry * ry + rz * rz;
