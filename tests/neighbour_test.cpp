@@ -226,20 +226,24 @@ TEST(Neighbours, RowSearchesMatchBruteForceForCellsSmallerThanTheRadius) {
         }
         sample_grid.build(in_order, cell, box);
         ASSERT_TRUE(sample_grid.in_cell_order());
-        const auto queries = random_points(1500, {-0.05, -0.05, 0}, {0.65, 0.55, 0.4}, 13);
-        NeighbourLists cross;
-        cross.build_cross(queries, in_order, ids, sample_grid, radius, box);
-        std::size_t found = 0;
-        for (std::size_t i = 0; i < queries.size(); ++i) {
-            std::set<std::uint32_t> expected;
-            for (std::size_t k = 0; k < in_order.size(); ++k)
-                if (norm2(queries[i] - in_order[k]) < radius * radius) expected.insert(ids[k]);
-            const auto got = cross.of(i);
-            ASSERT_EQ(std::set<std::uint32_t>(got.begin(), got.end()), expected)
-                << "query " << i << ", cell " << cell;
-            found += expected.size();
+        // 1,500 queries take the mask of the cells that reach a sample, 30 (fewer than a
+        // quarter of the grid's cells) search without it.
+        for (const std::size_t count : {std::size_t{1500}, std::size_t{30}}) {
+            const auto queries = random_points(count, {-0.05, -0.05, 0}, {0.65, 0.55, 0.4}, 13);
+            NeighbourLists cross;
+            cross.build_cross(queries, in_order, ids, sample_grid, radius, box);
+            std::size_t found = 0;
+            for (std::size_t i = 0; i < queries.size(); ++i) {
+                std::set<std::uint32_t> expected;
+                for (std::size_t k = 0; k < in_order.size(); ++k)
+                    if (norm2(queries[i] - in_order[k]) < radius * radius) expected.insert(ids[k]);
+                const auto got = cross.of(i);
+                ASSERT_EQ(std::set<std::uint32_t>(got.begin(), got.end()), expected)
+                    << "query " << i << " of " << count << ", cell " << cell;
+                found += expected.size();
+            }
+            EXPECT_GT(found, count / 2) << count;  // the queries do reach the slab
         }
-        EXPECT_GT(found, 1000u);  // the queries do reach the slab
     }
 }
 

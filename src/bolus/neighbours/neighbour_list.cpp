@@ -275,11 +275,19 @@ void NeighbourLists::build_cross(std::span<const Vec3> points, std::span<const V
     const double r2 = radius * radius;
     const bool periodic = box.any();
     if (other_grid.in_cell_order() && !periodic) {
-        // Most particles are far from every wall: one look-up rules them out.
-        const std::vector<std::uint8_t> reaching = other_grid.cells_reaching_points(radius);
+        // Most particles are far from every wall: one look-up rules them out. The mask costs a
+        // pass over every cell per axis, the search it saves about 25 row look-ups a point, so
+        // it is made only where the grid has fewer than four cells a point: a food's few points
+        // beside a wall grid stretched by a far-flung particle (the jelly-bean bite at the
+        // paper's spacing spent a quarter of its time in the mask) search without it.
+        const auto dims = other_grid.dims();
+        const bool masked = static_cast<double>(dims[0]) * dims[1] * dims[2] <=
+                            4.0 * static_cast<double>(points.size());
+        const std::vector<std::uint8_t> reaching =
+            masked ? other_grid.cells_reaching_points(radius) : std::vector<std::uint8_t>{};
         build_with(points.size(), [&](std::size_t i, auto&& emit) {
             const Vec3 xi = points[i];
-            if (!reaching[other_grid.cell_index(xi)]) return;
+            if (masked && !reaching[other_grid.cell_index(xi)]) return;
             other_grid.for_each_run_near(xi, radius, /*forward=*/false,
                                          [&](std::uint32_t begin, std::uint32_t end) {
                                              for (std::uint32_t k = begin; k < end; ++k)
