@@ -523,17 +523,18 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
     });
     std::vector<RateWorkspace::Accumulator>& sums = work.sums;
     sums.resize(threads);
-    bool neighbourhood_sums_first = false;  // the bond records written before the sums
+    bool records_written = false;  // the bond records, written before the neighbourhood sums
     if constexpr (Solids) {
         prepare_solid_state(p, sv, s, work.solid, work.artificial_stress);
         const bool smoothed = s.artificial_stress.coefficient > 0 && s.artificial_stress.smoothed;
-        neighbourhood_sums_first = smoothed || s.shepard_stress || s.torque_free_stress;
-        if (neighbourhood_sums_first) {
+        if (smoothed || s.shepard_stress || s.torque_free_stress) {
             // With the bonds apart the sums read the bond records, written here; the fields the
             // sums give are added to them below.
-            if (apart)
+            if (apart) {
                 write_bond_records(state, work.solid, work.artificial_stress,
                                    bond_anchor_spacing(s.h), work.bond_records);
+                records_written = true;
+            }
             bonded_neighbourhood_sums<Periodic>(
                 kernel, pairs, apart ? split.within : nullptr, state, s.box, support2, smoothed,
                 s.artificial_stress, s.shepard_stress, s.torque_free_stress,
@@ -973,7 +974,7 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         bond.tension_free_separation = tension_free_separation;
         bond.anchor_spacing = bond_anchor_spacing(h);
         work.bond_heating.assign(n, 0.0);
-        if (neighbourhood_sums_first)
+        if (records_written)
             parallel_for(n, [&](std::size_t i) {
                 set_neighbourhood_fields(work.bond_records[i], solid[i], artificial[i]);
             });
