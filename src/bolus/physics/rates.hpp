@@ -219,8 +219,8 @@ inline bool bonds_apart(const RateSettings& s) {
 // evaluation. Each thread sums into its own buffer and the buffers are added in thread order:
 // the result is the same for the same thread count. With `split` (solids, bonds_apart), the
 // pairs within each body are summed from its `within` lists and the others from `across`;
-// `pairs` (all of them, as half lists) then serve only the bonded neighbourhood sums of
-// artificial_stress_smoothed, shepard_stress and torque_free_stress.
+// `pairs` (all of them, as half lists) are then not read: the bonded neighbourhood sums of
+// artificial_stress_smoothed, shepard_stress and torque_free_stress take `within` too.
 void evaluate_rates(const ParticleView& particles, const SolidView& solids,
                     const NeighbourLists& pairs, const WallView& walls,
                     const NeighbourLists& wall_pairs, const RateSettings& settings, Rates& rates,
