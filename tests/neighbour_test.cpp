@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 
 #include "bolus/core/parallel.hpp"
 #include "bolus/neighbours/neighbour_list.hpp"
+#include "bolus/neighbours/occupancy_mask.hpp"
 
 using namespace bolus;
 
@@ -247,18 +249,112 @@ TEST(Neighbours, RowSearchesMatchBruteForceForCellsSmallerThanTheRadius) {
     }
 }
 
-TEST(Neighbours, SearchCellsAreHalfTheRadiusUnlessFarFlungPointsWouldBlowUpTheGrid) {
+TEST(Neighbours, SearchCellsAreHalfTheRadiusUnlessThePointsAreSpreadThinly) {
     const double radius = 0.01;
     auto points = random_points(5000, {0, 0, 0}, {0.1, 0.1, 0.1}, 21);
-    auto cell_for = [&](const PeriodicBox& box) {
-        return search_cell_size(bounding_box(std::span<const Vec3>(points)), points.size(), radius,
-                                box);
-    };
-    EXPECT_EQ(cell_for(PeriodicBox{}), 0.5 * radius);
+    EXPECT_EQ(search_cell_size(points, radius, PeriodicBox{}), 0.5 * radius);
     // Periodic axes take the 27-cell search, whose cells are the radius.
-    EXPECT_EQ(cell_for(PeriodicBox{{0, 0, 0}, {0.1, 0.1, 0.1}, {false, true, false}}), radius);
-    // One point a metre off: half-radius cells over the box would be 200^3 = 8e6 for 5,001
-    // points.
+    EXPECT_EQ(search_cell_size(points, radius,
+                               PeriodicBox{{0, 0, 0}, {0.1, 0.1, 0.1}, {false, true, false}}),
+              radius);
+    // One point a metre off: the grid spans the middle 98 % of the points along each axis, not
+    // 200^3 = 8e6 half-radius cells for 5,001 points, and the cells stay half the radius.
     points.push_back({1.0, 1.0, 1.0});
-    EXPECT_EQ(cell_for(PeriodicBox{}), radius);
+    EXPECT_EQ(search_cell_size(points, radius, PeriodicBox{}), 0.5 * radius);
+    const Box spans = grid_bounds(points, 0.5 * radius);
+    EXPECT_LT(spans.max.x, 0.1);
+    EXPECT_GT(spans.max.x, 0.09);
+    // Points spread thinly over the whole metre: the cells are the radius.
+    const auto thin = random_points(2000, {0, 0, 0}, {1, 1, 1}, 22);
+    EXPECT_EQ(search_cell_size(thin, radius, PeriodicBox{}), radius);
+}
+
+// Torn particles thrown across the mouth: the grid spans the bulk, and the far points share its
+// edge cells, which reach out to infinity. Every pair is still found: among the far points,
+// between them and the bulk, and of the wall samples both reach.
+TEST(Neighbours, FarFlungPointsInTheEdgeCellsKeepTheirPairs) {
+    const PeriodicBox box{};
+    const double radius = 0.02;
+    auto points = random_points(3000, {0, 0, 0}, {0.1, 0.08, 0.06}, 31);
+    // 30 strays in clusters of three a little apart, far off on every side (1 % of the
+    // points, beyond the middle 98 % along some axis).
+    const auto centres = random_points(10, {-1, -1, -1}, {1, 1, 1}, 32);
+    for (const Vec3& c : centres)
+        for (int k = 0; k < 3; ++k) points.push_back(c + Vec3{0.006 * k, -0.004 * k, 0.003 * k});
+    // and a few just beyond the bulk, reaching into it
+    for (int k = 0; k < 5; ++k) points.push_back({0.1 + 0.004 * k, 0.04, 0.03});
+    const double cell = search_cell_size(points, radius, box);
+    EXPECT_EQ(cell, 0.5 * radius);
+    CellGrid grid;
+    const auto sorted = sort_into_cells(points, cell, box, grid);
+    ASSERT_TRUE(grid.in_cell_order());
+    EXPECT_LT(static_cast<double>(grid.dims()[0]) * grid.dims()[1] * grid.dims()[2],
+              8.0 * points.size() + 4096);
+    NeighbourLists half;
+    half.build(sorted, grid, radius, box, true);
+    std::size_t far_pairs = 0;
+    for (std::size_t i = 0; i < sorted.size(); ++i) {
+        std::set<std::uint32_t> expected;
+        for (std::size_t j = i + 1; j < sorted.size(); ++j)
+            if (norm2(sorted[i] - sorted[j]) < radius * radius) {
+                expected.insert(static_cast<std::uint32_t>(j));
+                far_pairs += std::abs(sorted[i].x) > 0.5 || std::abs(sorted[i].y) > 0.5;
+            }
+        const auto got = half.of(i);
+        ASSERT_EQ(std::set<std::uint32_t>(got.begin(), got.end()), expected) << "point " << i;
+    }
+    EXPECT_GT(far_pairs, 10u);  // the clusters' own pairs are among them
+
+    // The points as wall samples, queried by the points themselves (the wall lists).
+    std::vector<std::uint32_t> ids(sorted.size());
+    for (std::uint32_t k = 0; k < ids.size(); ++k) ids[k] = k;
+    NeighbourLists cross;
+    cross.build_cross(sorted, sorted, ids, grid, radius, box);
+    for (std::size_t i = 0; i < sorted.size(); ++i) {
+        std::set<std::uint32_t> expected;
+        for (std::size_t k = 0; k < sorted.size(); ++k)
+            if (norm2(sorted[i] - sorted[k]) < radius * radius)
+                expected.insert(static_cast<std::uint32_t>(k));
+        const auto got = cross.of(i);
+        ASSERT_EQ(std::set<std::uint32_t>(got.begin(), got.end()), expected) << "query " << i;
+    }
+}
+
+// The wall samples' culling map: nothing within the reach of a point is ever left out, and
+// most of what is far is.
+TEST(Neighbours, OccupancyMaskKeepsEverythingWithinReachOfAPoint) {
+    const double reach = 0.02;
+    auto points = random_points(2000, {0, 0, 0}, {0.1, 0.08, 0.06}, 41);
+    for (const Vec3& c : random_points(10, {-1, -1, -1}, {1, 1, 1}, 42)) points.push_back(c);
+    const OccupancyMask mask(points, reach, {false, false, false}, 8 * points.size() + 4096);
+    const auto probes = random_points(20000, {-1.1, -1.1, -1.1}, {1.1, 1.1, 1.1}, 43);
+    std::size_t near = 0, kept_far = 0;
+    for (const Vec3& q : probes) {
+        double closest = 1e300;
+        for (const Vec3& p : points) closest = std::min(closest, norm2(q - p));
+        if (closest <= reach * reach) {
+            ++near;
+            ASSERT_TRUE(mask.contains(q)) << q.x << " " << q.y << " " << q.z;
+        } else {
+            kept_far += mask.contains(q);
+        }
+    }
+    // And near the bulk, where the random probes rarely fall.
+    for (const Vec3& q : random_points(5000, {-0.03, -0.03, -0.03}, {0.13, 0.11, 0.09}, 44)) {
+        double closest = 1e300;
+        for (const Vec3& p : points) closest = std::min(closest, norm2(q - p));
+        if (closest <= reach * reach) {
+            ++near;
+            ASSERT_TRUE(mask.contains(q));
+        }
+    }
+    EXPECT_GT(near, 1000u);
+    EXPECT_LT(kept_far, probes.size() / 20);
+    // A box meets the mask where one of its points is within reach; far off, it does not.
+    EXPECT_TRUE(mask.meets({0.05, 0.04, -0.5}, {0.06, 0.05, 0.5}));
+    EXPECT_FALSE(mask.meets({3, 3, 3}, {4, 4, 4}));
+    // A periodic axis counts as near everywhere along it.
+    const OccupancyMask slab(points, reach, {false, false, true}, 4096);
+    EXPECT_TRUE(slab.contains({0.05, 0.04, 5.0}));
+    EXPECT_FALSE(slab.contains({0.05, 5.0, 0.03}));
 }

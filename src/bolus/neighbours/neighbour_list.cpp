@@ -13,12 +13,8 @@ namespace bolus {
 void CellGrid::build(std::span<const Vec3> points, double min_cell, const PeriodicBox& box) {
     if (!(min_cell > 0)) throw std::logic_error("CellGrid: cell size must be positive");
     periodic_ = box.periodic;
-    Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-    for (const Vec3& p : points) {
-        lo = cwise_min(lo, p);
-        hi = cwise_max(hi, p);
-    }
-    if (points.empty()) lo = hi = Vec3{};
+    const Box spans = grid_bounds(points, min_cell);
+    const Vec3 lo = spans.min, hi = spans.max;
     for (int a = 0; a < 3; ++a) {
         if (periodic_[a]) {
             const double L = box.max[a] - box.min[a];
@@ -57,13 +53,46 @@ void CellGrid::build(std::span<const Vec3> points, double min_cell, const Period
     }
 }
 
-double search_cell_size(const Box& bounds, std::size_t count, double radius,
-                        const PeriodicBox& box) {
-    if (box.any() || count == 0) return radius;
-    const double half = 0.5 * radius;
+void CellGrid::points_now_in_cell_order() {
+    for (std::uint32_t p = 0; p < order_.size(); ++p) order_[p] = p;
+    in_cell_order_ = true;
+}
+
+namespace {
+
+double cells_over(const Box& b, double cell) {
     double cells = 1;
-    for (int a = 0; a < 3; ++a) cells *= std::floor((bounds.max[a] - bounds.min[a]) / half) + 1;
-    return cells <= 8.0 * static_cast<double>(count) + 4096 ? half : radius;
+    for (int a = 0; a < 3; ++a) cells *= std::floor((b.max[a] - b.min[a]) / cell) + 1;
+    return cells;
+}
+
+double cell_budget(std::size_t count) {
+    return 8.0 * static_cast<double>(count) + 4096;
+}
+
+}  // namespace
+
+Box grid_bounds(std::span<const Vec3> points, double cell) {
+    const Box all = bounding_box(points);
+    if (cells_over(all, cell) <= cell_budget(points.size())) return all;
+    const std::size_t n = points.size(), k = n / 100;
+    Box middle;
+    std::vector<double> c(n);
+    for (int a = 0; a < 3; ++a) {
+        for (std::size_t i = 0; i < n; ++i) c[i] = points[i][a];
+        std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(k), c.end());
+        middle.min[a] = c[k];
+        std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(n - 1 - k), c.end());
+        middle.max[a] = c[n - 1 - k];
+    }
+    return middle;
+}
+
+double search_cell_size(std::span<const Vec3> points, double radius, const PeriodicBox& box) {
+    if (box.any() || points.empty()) return radius;
+    const double half = 0.5 * radius;
+    return cells_over(grid_bounds(points, half), half) <= cell_budget(points.size()) ? half
+                                                                                     : radius;
 }
 
 std::vector<std::uint8_t> CellGrid::cells_reaching_points(double radius) const {

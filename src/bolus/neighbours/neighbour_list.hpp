@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -49,8 +50,9 @@ struct PeriodicBox {
 // A uniform grid of cubic-ish cells no smaller than a cut-off, over a set of points.
 class CellGrid {
   public:
-    // Bins `points` into cells of at least `min_cell` on a side. The grid spans the points'
-    // bounding box, or the whole box along periodic axes (where it wraps around).
+    // Bins `points` into cells of at least `min_cell` on a side. The grid spans
+    // grid_bounds(points, min_cell), or the whole box along periodic axes (where it wraps
+    // around). Its edge cells reach out to infinity: they hold the points beyond its box too.
     void build(std::span<const Vec3> points, double min_cell, const PeriodicBox& box);
 
     // Point indices sorted by cell; the points of cell c are sorted()[start(c) .. start(c+1)).
@@ -88,6 +90,10 @@ class CellGrid {
         return linear(cell_coord(x.x, 0), cell_coord(x.y, 1), cell_coord(x.z, 2));
     }
 
+    // The points were permuted by sorted() after build(): the grid now bins them as they are
+    // (the same cells, sorted() the identity), without binning them again.
+    void points_now_in_cell_order();
+
     // True when the points were already in cell order (sorted() is 0, 1, 2, ...), so that the
     // points of a cell are the index range [begin, end) itself.
     bool in_cell_order() const { return in_cell_order_; }
@@ -120,13 +126,18 @@ class CellGrid {
     bool in_cell_order_ = false;
 };
 
-// The cell size for listing pairs within `radius` among `count` points inside `bounds`: half
-// the radius (the row search then tests about a third of the candidates of 27 cells of the
-// radius), or the radius itself along a periodic axis (whose search is the 27 cells) or where
-// half-radius cells over the bounds would outnumber the points many times over (a few
-// far-flung points would otherwise cost the grid memory in proportion to the box's volume).
-double search_cell_size(const Box& bounds, std::size_t count, double radius,
-                        const PeriodicBox& box);
+// The box a grid of `cell` spans over `points`: their bounding box, or, where that would hold
+// more than 8 cells a point (and 4,096), the box of the middle 98 % of the points along each
+// axis. A few far-flung points (the torn strands a bite throws out) would otherwise cost the
+// grid time and memory in proportion to the box's volume: a bean's 28,000 particles spread
+// over the mouth took 1.9 million cells of the radius. Beyond the box they share the edge cells.
+Box grid_bounds(std::span<const Vec3> points, double cell);
+
+// The cell size for listing pairs within `radius` among `points`: half the radius (the row
+// search then tests about a third of the candidates of 27 cells of the radius), or the radius
+// itself along a periodic axis (whose search is the 27 cells) or where half-radius cells over
+// grid_bounds would still outnumber the points many times over (points spread thinly).
+double search_cell_size(std::span<const Vec3> points, double radius, const PeriodicBox& box);
 
 // Compressed neighbour lists: the neighbours of i are indices()[offsets()[i] .. offsets()[i+1]).
 class NeighbourLists {
@@ -185,8 +196,12 @@ void CellGrid::for_each_run_near(const Vec3& x, double radius, bool forward, F&&
     }
     // The gap from x to a cell's slab along an axis, shrunk by a hair so that rounding in the
     // cell bounds can only keep a cell, never drop one.
+    // The edge cells reach out to infinity (they hold the points beyond the grid's box).
     auto gap = [&](int a, int cell) {
-        const double lo = origin_[a] + cell * cell_size_[a], hi = lo + cell_size_[a];
+        constexpr double far = std::numeric_limits<double>::infinity();
+        const double start = origin_[a] + cell * cell_size_[a];
+        const double lo = cell == 0 ? -far : start;
+        const double hi = cell == dims_[a] - 1 ? far : start + cell_size_[a];
         return std::max(0.0, std::max(lo - x[a], x[a] - hi) - 1e-9 * cell_size_[a]);
     };
     const double r2 = radius * radius;

@@ -489,12 +489,10 @@ void Simulation::rebuild_lists() {
     if (box_.any()) parallel_for(x.size(), [&](std::size_t i) { x[i] = box_.wrap(x[i]); });
 
     // Sort the particles by cell, so neighbours sit close in memory, then list pairs.
-    const Box bounds = bounding_box(std::span<const Vec3>(x));  // the sort leaves it as it is
-    const double cell = search_cell_size(bounds, x.size(), radius, box_);
+    const double cell = search_cell_size(x, radius, box_);
     grid_.build(store_[f_.position], cell, box_);
-    const auto order = grid_.sorted();
-    store_.permute(order);
-    grid_.build(store_[f_.position], cell, box_);
+    store_.permute(grid_.sorted());
+    grid_.points_now_in_cell_order();
     pairs_.build(store_[f_.position], grid_, radius, box_, /*half=*/true);
     if (bonds_apart()) {  // the pairs within each solid body apart (physics/bonded_pairs.hpp)
         const auto material = store_[f_.material];
@@ -507,27 +505,16 @@ void Simulation::rebuild_lists() {
     const auto xs = store_[f_.position];
     position_at_build_.assign(xs.begin(), xs.end());
 
-    // Wall samples: only those within reach of the particles' bounding box take part.
+    // Wall samples: only those in the cells within reach of a particle take part (a coarse
+    // map of at most about 8 cells a particle).
     walls_.move_all_vertices(time_);
-    walls_.update_all_samples();
+    std::vector<std::uint32_t> near_ids =
+        walls_.samples_near(OccupancyMask(xs, radius, box_.periodic, 8 * xs.size() + 4096));
     const WallSamples& ws = walls_.samples();
-    const Vec3 pad{radius, radius, radius};
-    const Vec3 lo = bounds.min - pad, hi = bounds.max + pad;
-    std::vector<Vec3> near_positions;
-    std::vector<std::uint32_t> near_ids;
-    for (std::uint32_t k = 0; k < ws.size(); ++k) {
-        const Vec3& p = ws.position[k];
-        bool inside = true;
-        for (int a = 0; a < 3; ++a)
-            inside = inside && (box_.periodic[a] || (p[a] >= lo[a] && p[a] <= hi[a]));
-        if (inside) {
-            near_positions.push_back(p);
-            near_ids.push_back(k);
-        }
-    }
+    std::vector<Vec3> near_positions(near_ids.size());
+    for (std::size_t s = 0; s < near_ids.size(); ++s) near_positions[s] = ws.position[near_ids[s]];
     // The samples in cell order too, so that a row of cells is a range of them.
-    const double wall_cell = search_cell_size(bounding_box(std::span<const Vec3>(near_positions)),
-                                              near_positions.size(), radius, box_);
+    const double wall_cell = search_cell_size(near_positions, radius, box_);
     wall_grid_.build(near_positions, wall_cell, box_);
     {
         const auto by_cell = wall_grid_.sorted();
@@ -540,11 +527,13 @@ void Simulation::rebuild_lists() {
         near_positions.swap(positions);
         near_ids.swap(ids);
     }
-    wall_grid_.build(near_positions, wall_cell, box_);
+    wall_grid_.points_now_in_cell_order();
     wall_pairs_.build_cross(xs, near_positions, near_ids, wall_grid_, radius, box_);
     // The samples some particle lists, numbered in the order the (sorted) particles first
     // meet them: the pair pass then reads them from small packed arrays, close together.
-    std::vector<std::uint32_t> local(ws.size(), UINT32_MAX);
+    // (sample_to_active_ is all UINT32_MAX between builds: a million samples are not reset.)
+    std::vector<std::uint32_t>& local = sample_to_active_;
+    local.resize(ws.size(), UINT32_MAX);
     active_samples_.clear();
     for (std::uint32_t k : wall_pairs_.indices())
         if (local[k] == UINT32_MAX) {
@@ -552,6 +541,7 @@ void Simulation::rebuild_lists() {
             active_samples_.push_back(k);
         }
     wall_pairs_.remap(local);
+    for (const std::uint32_t k : active_samples_) local[k] = UINT32_MAX;
     walls_.set_active(active_samples_);
     packed_stale_ = true;
     walls_.mark_built(time_);

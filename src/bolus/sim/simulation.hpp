@@ -203,6 +203,7 @@ class Simulation {
     NeighbourLists bonds_within_, bonds_across_;
     std::vector<std::int32_t> body_group_;
     std::vector<std::uint32_t> active_samples_;
+    std::vector<std::uint32_t> sample_to_active_;  // scratch of rebuild_lists
     std::vector<Vec3> position_at_build_;
     bool rebuild_requested_ = true;
     std::size_t rebuilds_ = 0;

@@ -19,6 +19,19 @@ void Walls::add(WallBody body, double spacing) {
 
     std::vector<std::uint32_t> per_triangle(body.rest_mesh.triangles.size(), 0);
     for (const auto& s : samples) ++per_triangle[s.triangle];
+    // The body's triangles' sample ranges, after those of the bodies before it.
+    const std::uint32_t first_sample = static_cast<std::uint32_t>(samples_.size());
+    const std::size_t base = triangle_start_.size() - 1;
+    first_triangle_.push_back(static_cast<std::uint32_t>(base));
+    for (const std::uint32_t count : per_triangle)
+        triangle_start_.push_back(triangle_start_.back() + count);
+    by_triangle_.resize(triangle_start_.back());
+    {
+        std::vector<std::uint32_t> fill(triangle_start_.begin() + static_cast<std::ptrdiff_t>(base),
+                                        triangle_start_.end() - 1);
+        for (std::uint32_t k = 0; k < samples.size(); ++k)
+            by_triangle_[fill[samples[k].triangle]++] = first_sample + k;
+    }
     for (const auto& s : samples) {
         samples_.body.push_back(id);
         samples_.triangle.push_back(s.triangle);
@@ -149,6 +162,47 @@ void Walls::update_all_samples() {
     parallel_for(samples_.size(), [&](std::size_t s) {
         if (bodies_[samples_.body[s]].moving()) update_sample(s);
     });
+}
+
+std::vector<std::uint32_t> Walls::samples_near(const OccupancyMask& near) {
+    // A sample is a convex combination of its triangle's vertices: in their box, but for the
+    // rounding of the combination, which the pad covers.
+    const Vec3 pad{1e-9, 1e-9, 1e-9};
+    std::vector<std::uint32_t> candidates;
+    std::vector<std::uint8_t> reaches;
+    for (std::size_t b = 0; b < bodies_.size(); ++b) {
+        const WallBody& body = bodies_[b];
+        const auto& triangles = body.rest_mesh.triangles;
+        reaches.assign(triangles.size(), 0);
+        parallel_for(triangles.size(), [&](std::size_t t) {
+            const Vec3 &x0 = body.vertices[triangles[t][0]], &x1 = body.vertices[triangles[t][1]],
+                       &x2 = body.vertices[triangles[t][2]];
+            reaches[t] = near.meets(cwise_min(x0, cwise_min(x1, x2)) - pad,
+                                    cwise_max(x0, cwise_max(x1, x2)) + pad);
+        });
+        for (std::size_t t = 0; t < triangles.size(); ++t) {
+            if (!reaches[t]) continue;
+            const std::size_t g = first_triangle_[b] + t;
+            candidates.insert(
+                candidates.end(),
+                by_triangle_.begin() + static_cast<std::ptrdiff_t>(triangle_start_[g]),
+                by_triangle_.begin() + static_cast<std::ptrdiff_t>(triangle_start_[g + 1]));
+        }
+    }
+    std::vector<std::uint8_t> keep(candidates.size());
+    parallel_for(candidates.size(), [&](std::size_t c) {
+        const std::uint32_t k = candidates[c];
+        if (bodies_[samples_.body[k]].moving()) update_sample(k);
+        keep[c] = near.contains(samples_.position[k]);
+    });
+    std::size_t kept = 0;
+    for (std::size_t c = 0; c < candidates.size(); ++c)
+        if (keep[c]) candidates[kept++] = candidates[c];
+    candidates.resize(kept);
+    // Ascending, as the samples are numbered: the wall lists then come out of the row search
+    // in order, with no sort of each list (0.7 % of the fluid benchmark when they did not).
+    std::sort(candidates.begin(), candidates.end());
+    return candidates;
 }
 
 double Walls::max_displacement_since_build(double t) const {

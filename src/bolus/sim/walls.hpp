@@ -22,6 +22,7 @@
 #include "bolus/geometry/triangle_mesh.hpp"
 #include "bolus/motion/rigid_motion.hpp"
 #include "bolus/motion/skinning.hpp"
+#include "bolus/neighbours/occupancy_mask.hpp"
 
 namespace bolus {
 
@@ -75,6 +76,13 @@ class Walls {
     // samples of a body that does not move keep what add() computed.
     void update_samples(std::span<const std::uint32_t> samples);
     void update_all_samples();
+    // The samples in the marked cells of `near`, in ascending order, those of moving bodies
+    // recomputed from the vertices as they are now (move them first). Only the samples of the
+    // triangles whose vertices' box meets a marked cell are looked at (a sample lies in its
+    // triangle): a mouth's million samples cost what its 10^5 triangles do. The samples of moving
+    // bodies elsewhere keep the positions of their last update; nothing reads them until they come
+    // near.
+    std::vector<std::uint32_t> samples_near(const OccupancyMask& near);
 
     // The largest distance any wall point has moved between mark_built() and time t (bounds
     // every sample: a sample is a convex combination of its triangle's vertices; a rigid body's
@@ -96,6 +104,9 @@ class Walls {
 
     std::vector<WallBody> bodies_;
     WallSamples samples_;
+    // The samples of each triangle: those of body b's triangle t are
+    // by_triangle_[triangle_start_[first_triangle_[b] + t] .. triangle_start_[... + t + 1]).
+    std::vector<std::uint32_t> first_triangle_, triangle_start_{0}, by_triangle_;
     std::vector<std::vector<std::uint32_t>> active_vertices_;  // per body; empty: all
     bool active_set_ = false;
 };
