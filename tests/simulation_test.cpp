@@ -184,6 +184,75 @@ TEST(Simulation, ResumedRunKeepsItsCountOfRemovedParticles) {
 
 // A drop thrown out of the domain: with remove_escaped_fluid its particles are removed and
 // counted, and the rest of the fluid runs on; without, the first one out stops the run as a leak.
+// A lone particle thrown at a drop from 17.5 mm (a torn particle thrown across the mouth): while
+// nothing is within its reach it may travel further than the skin between list builds, so the
+// lists are built about a fifth as often as the skin alone allows, and it still meets the drop
+// as it does with the lists built every step (skin 0).
+TEST(Simulation, AStrayParticleTravelsFurtherBetweenListBuildsAndStillMeetsTheDrop) {
+    const std::string text = R"(
+[scene]
+name = "stray"
+[simulation]
+spacing = 0.001
+max_speed = 2
+gravity = [0, 0, 0]
+domain_min = [-0.02, -0.02, -0.02]
+domain_max = [0.02, 0.02, 0.02]
+SKIN
+[[fluid]]
+name = "stray"
+initial_velocity = [-2, 0, 0]
+region = { shape = "box", min = [0.0152, 0.0002, 0.0002], max = [0.0158, 0.0008, 0.0008] }
+[[fluid]]
+name = "drop"
+region = { shape = "sphere", center = [-0.0045, 0.0005, 0.0005], radius = 0.0025 }
+)";
+    const auto scene = [&](const std::string& skin) {
+        std::string t = text;
+        t.replace(t.find("SKIN"), 4, skin);
+        return load_scene_text(t, "stray.toml", ".");
+    };
+    Simulation sim(scene(""));
+    Simulation every_step(scene("skin = 0"));
+    const auto stray_of = [](const Simulation& s) {
+        const auto body = s.particles()[s.fields().body];
+        for (std::size_t i = 0; i < body.size(); ++i)
+            if (body[i] == 0) return i;
+        return body.size();
+    };
+    ASSERT_EQ(std::count(sim.particles()[sim.fields().body].begin(),
+                         sim.particles()[sim.fields().body].end(), 0),
+              1);
+    // In flight: 13.6 mm to go before the drop is within its reach (the list radius plus the
+    // stray margin, 3.9 mm), 65 um a step.
+    std::size_t steps = 0;
+    while (sim.time() < 0.006) {
+        sim.step();
+        ++steps;
+    }
+    const std::size_t in_flight = sim.neighbour_rebuilds();
+    // The skin alone (0.26 mm, 65 um a step) would build every second step; the stray margin
+    // (four skins) lets it go ten.
+    EXPECT_LT(static_cast<double>(in_flight), static_cast<double>(steps) / 6) << steps;
+    EXPECT_GT(in_flight, 3u);
+
+    // Then in step with the other run, through the hit and the rebound.
+    while (every_step.time() < sim.time()) every_step.step();
+    ASSERT_EQ(every_step.time(), sim.time());
+    while (sim.time() < 0.012) {
+        sim.step();
+        every_step.step();
+    }
+    ASSERT_NEAR(every_step.time(), sim.time(), 1e-12);
+    const Vec3 v = sim.particles()[sim.fields().velocity][stray_of(sim)];
+    const Vec3 v_every = every_step.particles()[every_step.fields().velocity][stray_of(every_step)];
+    // It has bounced off the drop (-2 m/s before, +1.39 after), as with the lists built every
+    // step: the same to 1e-4 m/s (the runs sort their particles at different steps, and the
+    // hit magnifies the round-off).
+    EXPECT_GT(v.x, 1.0);
+    EXPECT_NEAR(norm(v - v_every), 0, 1e-4);
+}
+
 TEST(Simulation, FluidThatLeavesTheDomainIsRemovedOnlyWhenAsked) {
     const std::string text = R"(
 [scene]

@@ -469,18 +469,24 @@ bool Simulation::lists_need_rebuild() const {
     const auto x = store_[f_.position];
     const auto v = store_[f_.velocity];
     const bool periodic = box_.any();
-    // The farthest any particle has moved since the build, plus half a step at its speed: the
-    // next evaluation is at the half-step positions x + dt/2 v.
-    const double particle = parallel_max(x.size(), 0.0, [&](std::size_t i) {
+    const bool strays_known = stray_at_build_.size() == x.size();
+    // The farthest any particle has moved since the build, plus half a step at its speed (the
+    // next evaluation is at the half-step positions x + dt/2 v): of the strays and of the rest.
+    const auto [settled, stray] = parallel_max_each<2>(x.size(), {0.0, 0.0}, [&](std::size_t i) {
         const Vec3 d =
             periodic ? box_.separation(x[i], position_at_build_[i]) : x[i] - position_at_build_[i];
-        return norm(d) + 0.5 * dt_ * norm(v[i]);
+        const double travel = norm(d) + 0.5 * dt_ * norm(v[i]);
+        return strays_known && stray_at_build_[i] ? std::array<double, 2>{0.0, travel}
+                                                  : std::array<double, 2>{travel, 0.0};
     });
     const double wall =
         walls_.max_displacement_since_build(time_) + 0.5 * dt_ * walls_.max_speed(time_);
-    // Two particles close in by at most twice the largest travel; a particle and a wall by the
-    // sum of theirs.
-    return 2 * particle > skin_ || particle + wall > skin_;
+    // Two particles close in by at most the sum of their travels, a particle and a wall by the
+    // sum of theirs. A pair left out of the lists was a skin beyond the support at the build,
+    // and one with a stray the stray margin further still.
+    const double any = std::max(settled, stray), stray_room = skin_ + stray_margin();
+    return 2 * settled > skin_ || settled + wall > skin_ || stray + any > stray_room ||
+           stray + wall > stray_room;
 }
 
 void Simulation::rebuild_lists() {
@@ -508,8 +514,11 @@ void Simulation::rebuild_lists() {
     // Wall samples: only those in the cells within reach of a particle take part (a coarse
     // map of at most about 8 cells a particle).
     walls_.move_all_vertices(time_);
+    // (Within the strays' reach, which is further: whether a stray has a wall near is asked
+    // of these samples below.)
+    const double stray_reach = radius + stray_margin();
     std::vector<std::uint32_t> near_ids =
-        walls_.samples_near(OccupancyMask(xs, radius, box_.periodic, 8 * xs.size() + 4096));
+        walls_.samples_near(OccupancyMask(xs, stray_reach, box_.periodic, 8 * xs.size() + 4096));
     const WallSamples& ws = walls_.samples();
     std::vector<Vec3> near_positions(near_ids.size());
     for (std::size_t s = 0; s < near_ids.size(); ++s) near_positions[s] = ws.position[near_ids[s]];
@@ -542,6 +551,32 @@ void Simulation::rebuild_lists() {
         }
     wall_pairs_.remap(local);
     for (const std::uint32_t k : active_samples_) local[k] = UINT32_MAX;
+
+    // The strays: particles with no other particle and no wall sample within the stray reach
+    // (torn particles thrown across the mouth). They may travel further than the skin before
+    // the lists go stale (lists_need_rebuild). A particle with a pair in its own half list or
+    // its wall list is no stray; the few others are searched. Along a periodic axis the grid
+    // searches 27 cells of the radius, which reach no further: no strays there.
+    stray_at_build_.assign(xs.size(), 0);
+    if (!box_.any()) {
+        const double reach2 = stray_reach * stray_reach;
+        parallel_for(xs.size(), [&](std::size_t i) {
+            if (!pairs_.of(i).empty() || !wall_pairs_.of(i).empty()) return;
+            const Vec3 xi = xs[i];
+            bool alone = true;
+            grid_.for_each_run_near(xi, stray_reach, /*forward=*/false,
+                                    [&](std::uint32_t begin, std::uint32_t end) {
+                                        for (std::uint32_t j = begin; j < end && alone; ++j)
+                                            alone = j == i || norm2(xi - xs[j]) >= reach2;
+                                    });
+            wall_grid_.for_each_run_near(xi, stray_reach, /*forward=*/false,
+                                         [&](std::uint32_t begin, std::uint32_t end) {
+                                             for (std::uint32_t k = begin; k < end && alone; ++k)
+                                                 alone = norm2(xi - near_positions[k]) >= reach2;
+                                         });
+            stray_at_build_[i] = alone;
+        });
+    }
     walls_.set_active(active_samples_);
     packed_stale_ = true;
     walls_.mark_built(time_);

@@ -205,6 +205,10 @@ class Simulation {
     std::vector<std::uint32_t> active_samples_;
     std::vector<std::uint32_t> sample_to_active_;  // scratch of rebuild_lists
     std::vector<Vec3> position_at_build_;
+    // Whether each particle had nothing within the list radius plus stray_margin() at the last
+    // build: a stray may travel that margin further before its lists go stale.
+    std::vector<std::uint8_t> stray_at_build_;
+    double stray_margin() const { return 4 * skin_; }
     bool rebuild_requested_ = true;
     std::size_t rebuilds_ = 0;
 
