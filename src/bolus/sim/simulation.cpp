@@ -1048,8 +1048,9 @@ std::size_t Simulation::bytes_per_particle() const {
     const std::size_t n = std::max<std::size_t>(store_.size(), 1);
     auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     std::size_t scratch = bytes(half_position_) + bytes(half_velocity_) + bytes(half_density_) +
-                          bytes(half_pressure_) + bytes(position_at_build_) + bytes(xsph_drift_) +
-                          bytes(workspace_.state) + bytes(workspace_.solid) + bytes(half_stress_);
+                          bytes(half_pressure_) + bytes(position_at_build_) +
+                          bytes(stray_at_build_) + bytes(xsph_drift_) + bytes(workspace_.state) +
+                          bytes(workspace_.solid) + bytes(half_stress_);
     for (const auto& a : workspace_.sums)
         scratch += bytes(a.sum) + bytes(a.drift) + bytes(a.velocity_gradient);
     return store_.bytes_per_particle() + (scratch + pairs_.bytes() + wall_pairs_.bytes() +
