@@ -114,6 +114,47 @@ TEST(Neighbours, HalfListsHoldEachPairOnce) {
     }
 }
 
+// The split by body: `within` holds each same-label pair in both particles' lists, ascending;
+// `across` every other pair once, as in the half list. The split runs in parallel: its lists
+// must be exactly these at every thread count (a partner placed in the wrong thread's slots,
+// or two threads' partners out of order, breaks the ascending order or the sets).
+TEST(Neighbours, SplitByGroupGivesFullListsWithinAndHalfListsAcrossAtAnyThreadCount) {
+    const PeriodicBox box{{0, 0, 0}, {0.6, 0.5, 0.4}, {false, false, false}};
+    const double radius = 0.07;
+    CellGrid grid;
+    const auto points =
+        sort_into_cells(random_points(2500, box.min, box.max, 12), radius, box, grid);
+    NeighbourLists half;
+    half.build(points, grid, radius, box, true);
+    const std::size_t n = points.size();
+    std::vector<std::int32_t> group(n);
+    for (std::size_t i = 0; i < n; ++i)  // three bodies and some fluid (-1)
+        group[i] = points[i].y > 0.4 ? -1 : static_cast<std::int32_t>(points[i].x / 0.21);
+    std::vector<std::vector<std::uint32_t>> within_expected(n), across_expected(n);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j) {
+            if (j == i || norm2(points[i] - points[j]) >= radius * radius) continue;
+            if (group[i] >= 0 && group[i] == group[j])
+                within_expected[i].push_back(static_cast<std::uint32_t>(j));
+            else if (j > i)
+                across_expected[i].push_back(static_cast<std::uint32_t>(j));
+        }
+    const int threads_before = thread_count();
+    for (const int threads : {1, 2, 3}) {
+        set_thread_count(threads);
+        NeighbourLists within, across;
+        NeighbourLists::split_by_group(half, group, within, across);
+        for (std::size_t i = 0; i < n; ++i) {
+            const auto w = within.of(i), a = across.of(i);
+            ASSERT_EQ(std::vector<std::uint32_t>(w.begin(), w.end()), within_expected[i])
+                << "particle " << i << ", " << threads << " threads";
+            ASSERT_EQ(std::vector<std::uint32_t>(a.begin(), a.end()), across_expected[i])
+                << "particle " << i << ", " << threads << " threads";
+        }
+    }
+    set_thread_count(threads_before);
+}
+
 TEST(Neighbours, PeriodicAxisWithFewCells) {
     // Only two cells across the periodic axis: each cell must still be visited once.
     const auto points = random_points(400, {0, 0, 0}, {0.25, 1, 1}, 3);

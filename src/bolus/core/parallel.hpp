@@ -102,6 +102,22 @@ std::size_t balanced_split(std::size_t t, std::size_t threads, std::size_t n,
     return lo;
 }
 
+// parallel_for over items of unequal cost (cost_before as for balanced_split): each thread
+// takes one index range of about equal work. Where neighbouring items read the same data (a
+// particle's partners are near it in the sorted order) a range keeps that data in one core's
+// cache; chunks handed out in turn (parallel_for_dynamic) make both cores fetch it.
+template <class CostBefore, class Body>
+void parallel_for_balanced(std::size_t n, CostBefore&& cost_before, Body&& body) {
+#pragma omp parallel
+    {
+        const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
+        const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+        const std::size_t first = balanced_split(t, team, n, cost_before);
+        const std::size_t last = balanced_split(t + 1, team, n, cost_before);
+        for (std::size_t i = first; i < last; ++i) body(i);
+    }
+}
+
 inline int thread_count() {
     return omp_get_max_threads();
 }

@@ -220,32 +220,68 @@ void NeighbourLists::split_by_group(const NeighbourLists& half, std::span<const 
     };
     within.offsets_.assign(n + 1, 0);
     across.offsets_.assign(n + 1, 0);
-    for (std::size_t i = 0; i < n; ++i)  // counts, one past the particle
-        for (const std::uint32_t j : half.of(i)) {
-            if (same(i, j)) {
-                ++within.offsets_[i + 1];
-                ++within.offsets_[j + 1];
-            } else {
-                ++across.offsets_[i + 1];
+    // Each thread takes one range of i (about equal pair counts) and counts, then places, the
+    // pairs of its range. A half list holds only j > i, so j's full list is: its partners i < j
+    // in ascending order (thread by thread, each thread's i ascending), then its own half list.
+    // arrived[t][j] counts the partners of j from thread t's range, and then becomes the slot
+    // where thread t writes the next of them: the lists are those of a serial pass, bit for bit.
+    const std::size_t team = static_cast<std::size_t>(thread_count());
+    std::vector<std::vector<std::uint32_t>> arrived(team);
+    std::vector<std::uint64_t> own(n);  // then the slot of i's own half list in within
+    auto cost_before = [&](std::size_t i) {
+        return static_cast<double>(half.listed_before(i)) + static_cast<double>(i);
+    };
+#pragma omp parallel num_threads(static_cast <int>(team))
+    {
+        const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+        const std::size_t threads = static_cast<std::size_t>(omp_get_num_threads());
+        const std::size_t first = balanced_split(t, threads, n, cost_before);
+        const std::size_t last = balanced_split(t + 1, threads, n, cost_before);
+        std::vector<std::uint32_t>& mine = arrived[t];
+        mine.assign(n, 0);
+        for (std::size_t i = first; i < last; ++i) {
+            std::uint64_t within_i = 0, across_i = 0;
+            for (const std::uint32_t j : half.of(i)) {
+                if (same(i, j)) {
+                    ++within_i;
+                    ++mine[j];
+                } else {
+                    ++across_i;
+                }
             }
+            own[i] = within_i;
+            across.offsets_[i + 1] = across_i;
         }
-    for (std::size_t i = 0; i < n; ++i) {
-        within.offsets_[i + 1] += within.offsets_[i];
-        across.offsets_[i + 1] += across.offsets_[i];
-    }
-    within.indices_.resize(within.offsets_[n]);
-    across.indices_.resize(across.offsets_[n]);
-    std::vector<std::uint64_t> next(within.offsets_.begin(), within.offsets_.end() - 1);
-    // i ascending: a particle's partners before it arrive first, in ascending order, then its
-    // own half list's (all after it, ascending).
-    for (std::size_t i = 0; i < n; ++i) {
-        std::uint64_t a = across.offsets_[i];
-        for (const std::uint32_t j : half.of(i)) {
-            if (same(i, j)) {
-                within.indices_[next[i]++] = j;
-                within.indices_[next[j]++] = static_cast<std::uint32_t>(i);
-            } else {
-                across.indices_[a++] = j;
+#pragma omp barrier
+#pragma omp single
+        {
+            std::uint64_t w = 0, a = 0;
+            for (std::size_t j = 0; j < n; ++j) {
+                within.offsets_[j] = w;
+                for (std::size_t u = 0; u < threads; ++u) {
+                    const std::uint32_t count = arrived[u][j];
+                    arrived[u][j] = static_cast<std::uint32_t>(w - within.offsets_[j]);
+                    w += count;
+                }
+                const std::uint64_t own_count = own[j];
+                own[j] = w;
+                w += own_count;
+                a += across.offsets_[j + 1];
+                across.offsets_[j + 1] = a;
+            }
+            within.offsets_[n] = w;
+            within.indices_.resize(w);
+            across.indices_.resize(a);
+        }  // the single's implied barrier
+        for (std::size_t i = first; i < last; ++i) {
+            std::uint64_t o = own[i], a = across.offsets_[i];
+            for (const std::uint32_t j : half.of(i)) {
+                if (same(i, j)) {
+                    within.indices_[within.offsets_[j] + mine[j]++] = static_cast<std::uint32_t>(i);
+                    within.indices_[o++] = j;
+                } else {
+                    across.indices_[a++] = j;
+                }
             }
         }
     }

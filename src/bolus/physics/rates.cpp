@@ -230,7 +230,12 @@ void bonded_neighbourhood_sums(const K kernel, const NeighbourLists& pairs,
         lanes.any_broken = std::any_of(solid.begin(), solid.end(),
                                        [](const auto& t) { return !t.fluid && !(t.bond >= 0); });
         const RateWorkspace::BondRecord* const records = work.bond_records.data();
-        parallel_for_dynamic(n, 256, [&](std::size_t i) {
+        // A particle costs its partners and a fixed part; each thread one range of about equal
+        // cost, so that the records a range reads stay in one core's cache.
+        auto cost_before = [within](std::size_t i) {
+            return static_cast<double>(within->listed_before(i)) + 8.0 * static_cast<double>(i);
+        };
+        parallel_for_balanced(n, cost_before, [&](std::size_t i) {
             const RateWorkspace::SolidState ti = solid[i];
             if (!(ti.bond >= 0)) return;
             NeighbourhoodSettings s_i = lanes;
@@ -1030,9 +1035,18 @@ void evaluate(const K kernel, const ParticleView& p, const SolidView& sv,
         }
         if constexpr (Xsph) out.xsph_drift[i] = drift;
     };
-    if (apart)  // a particle's bonds cost as many as it has: handed out as threads free up
-        parallel_for_dynamic(n, 256, combine);
-    else
+    if (apart) {
+        // A particle's bonds cost as many as it has, its own part about 16: each thread takes
+        // one range of about equal cost, so that the bond records a range reads stay in one
+        // core's cache (chunks handed out in turn ran the bond pass 30 % slower on two threads).
+        const NeighbourLists& within = *split.within;
+        parallel_for_balanced(
+            n,
+            [&within](std::size_t i) {
+                return static_cast<double>(within.listed_before(i)) + 16.0 * static_cast<double>(i);
+            },
+            combine);
+    } else
         parallel_for(n, combine);
     out.wall_force.assign(w.body_count, Vec3{});
     out.wall_torque.assign(w.body_count, Vec3{});
