@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "bolus/core/parallel.hpp"
+
 namespace bolus {
 
 std::size_t ParticleStore::append(std::size_t n) {
@@ -26,7 +28,7 @@ void ParticleStore::permute(std::span<const std::uint32_t> order) {
         std::visit(
             [&](auto& column) {
                 std::decay_t<decltype(column)> sorted(size_);
-                for (std::size_t i = 0; i < size_; ++i) sorted[i] = column[order[i]];
+                parallel_for(size_, [&](std::size_t i) { sorted[i] = column[order[i]]; });
                 column.swap(sorted);
             },
             field.data);
@@ -39,7 +41,7 @@ void ParticleStore::select(std::span<const std::uint32_t> order) {
         std::visit(
             [&](auto& column) {
                 std::decay_t<decltype(column)> kept(order.size());
-                for (std::size_t i = 0; i < order.size(); ++i) kept[i] = column[order[i]];
+                parallel_for(order.size(), [&](std::size_t i) { kept[i] = column[order[i]]; });
                 column.swap(kept);
             },
             field.data);

@@ -795,9 +795,12 @@ void Simulation::remove_escaped_particles() {
                 return true;
         return false;
     };
-    std::size_t first = 0;  // the first escaped particle; n when none did (the usual step)
-    while (first < n && !(removable(first) && outside(first))) ++first;
-    if (first == n) return;
+    // The usual step: none escaped, told by a parallel scan.
+    if (parallel_max(n, 0.0,
+                     [&](std::size_t i) { return removable(i) && outside(i) ? 1.0 : 0.0; }) == 0)
+        return;
+    std::size_t first = 0;  // the first escaped particle
+    while (!(removable(first) && outside(first))) ++first;
     std::vector<std::uint32_t> kept;
     kept.reserve(n);
     std::size_t candidates = 0;
