@@ -175,6 +175,19 @@ TEST(SymTensor3, PrincipalOfRotatedDiagonalAndDegenerate) {
 // apart. Random tensors within 1e-11 of the tensor's size; where two values nearly coincide the
 // closed form's angle loses half its digits, and a pair on either side of zero (uniaxial tension)
 // is then split by about 1e-8 of the size, which the positive part inherits: 1e-7 there.
+// The principal values' cos(acos(x) / 3) without the trigonometric calls: within 1e-14 of
+// them over [-1, 1], the ends (two roots meeting at x = -1) included.
+TEST(SymTensor3, CosThirdAcosMatchesTheTrigonometricForm) {
+    double worst = 0;
+    for (int k = 0; k <= 200000; ++k) {
+        const double x = -1 + 2.0 * k / 200000;
+        worst = std::max(worst, std::abs(cos_third_acos(x) - std::cos(std::acos(x) / 3)));
+    }
+    EXPECT_LT(worst, 1e-14);
+    EXPECT_DOUBLE_EQ(cos_third_acos(-1), 0.5);
+    EXPECT_DOUBLE_EQ(cos_third_acos(1), 1.0);
+}
+
 TEST(SymTensor3, PositivePartMatchesThePrincipalFrame) {
     auto reference = [](const SymTensor3& t) {
         Principal p = principal(t);

@@ -33,6 +33,26 @@ SymTensor3 from_principal(const std::array<double, 3>& value, const std::array<V
     return r;
 }
 
+// cos(acos(x) / 3) for x in [-1, 1], without the two trigonometric calls (a particle in
+// tension takes one per evaluation): the root in [1/2, 1] of 4 c^3 - 3 c = x, the triple-angle
+// formula. A polynomial in s = sqrt(1 + x) starts it (c = 1/2 + s / sqrt(6) + ... near x = -1,
+// where two roots meet; fitted by least squares over [0, sqrt(2)], within 4e-5 of the root)
+// and two Newton steps finish it, within 1e-14 over the whole range
+// (`SymTensor3.CosThirdAcosMatchesTheTrigonometricForm`).
+double cos_third_acos(double x) {
+    const double s = std::sqrt(1 + x);
+    double c =
+        0.5 +
+        s * (0.4082482904638630 +
+             s * (-0.05458637912044075 + s * (0.015070909594584972 + s * -0.002710446563764381)));
+    for (int k = 0; k < 2; ++k) {
+        const double slope = 12 * c * c - 3;
+        if (!(slope > 0)) break;  // c = 1/2: x = -1, the guess is exact
+        c -= (4 * c * c * c - 3 * c - x) / slope;
+    }
+    return c;
+}
+
 std::array<double, 3> principal_values(const SymTensor3& t) {
     const double q = (t.xx + t.yy + t.zz) / 3;
     const double dx = t.xx - q, dy = t.yy - q, dz = t.zz - q;
@@ -45,9 +65,11 @@ std::array<double, 3> principal_values(const SymTensor3& t) {
     // positive_part uses of them, stay accurate.
     const double det = dx * (dy * dz - t.yz * t.yz) - t.xy * (t.xy * dz - t.yz * t.xz) +
                        t.xz * (t.xy * t.yz - dy * t.xz);
-    const double phi = std::acos(std::clamp(det / (2 * p2 * p), -1.0, 1.0)) / 3;
-    const double l1 = q + 2 * p * std::cos(phi);
-    const double l3 = q + 2 * p * std::cos(phi + 2 * std::numbers::pi / 3);
+    const double c = cos_third_acos(std::clamp(det / (2 * p2 * p), -1.0, 1.0));  // cos phi
+    const double sin_phi = std::sqrt(std::max(1 - c * c, 0.0));
+    const double l1 = q + 2 * p * c;
+    // cos(phi + 2 pi / 3) = -cos(phi) / 2 - sin(phi) sqrt(3) / 2
+    const double l3 = q - p * (c + std::numbers::sqrt3 * sin_phi);
     return {l1, 3 * q - l1 - l3, l3};
 }
 

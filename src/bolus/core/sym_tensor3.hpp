@@ -115,6 +115,8 @@ SymTensor3 from_principal(const std::array<double, 3>& value, const std::array<V
 // The principal values, descending (lambda_1 >= lambda_2 >= lambda_3), in closed form (Smith
 // 1961).
 std::array<double, 3> principal_values(const SymTensor3& t);
+// cos(acos(x) / 3) for x in [-1, 1], as principal_values takes it.
+double cos_third_acos(double x);
 
 // The tensile (positive) part of T, sum over lambda_k > 0 of lambda_k n_k (x) n_k, without its
 // axes: T itself where every value is positive; else through the spectral projector of the
