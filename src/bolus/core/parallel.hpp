@@ -16,16 +16,6 @@ void parallel_for(std::size_t n, Body&& body) {
     for (long long i = 0; i < count; ++i) body(static_cast<std::size_t>(i));
 }
 
-// parallel_for for items of unequal cost whose results do not depend on which thread takes
-// them (each writes only its own outputs): chunks of `chunk` items handed out as threads free up.
-template <class Body>
-void parallel_for_dynamic(std::size_t n, std::size_t chunk, Body&& body) {
-    const long long count = static_cast<long long>(n);
-    const long long size = static_cast<long long>(chunk);
-#pragma omp parallel for schedule(dynamic, size)
-    for (long long i = 0; i < count; ++i) body(static_cast<std::size_t>(i));
-}
-
 // parallel_for with the thread's number, body(i, thread), for sums a thread keeps apart: the
 // same particles go to the same thread every call (static schedule), so such sums, added in
 // thread order, are the same from one run to the next at the same thread count.
@@ -105,7 +95,7 @@ std::size_t balanced_split(std::size_t t, std::size_t threads, std::size_t n,
 // parallel_for over items of unequal cost (cost_before as for balanced_split): each thread
 // takes one index range of about equal work. Where neighbouring items read the same data (a
 // particle's partners are near it in the sorted order) a range keeps that data in one core's
-// cache; chunks handed out in turn (parallel_for_dynamic) make both cores fetch it.
+// cache; chunks handed out in turn (a dynamic schedule) make both cores fetch it.
 template <class CostBefore, class Body>
 void parallel_for_balanced(std::size_t n, CostBefore&& cost_before, Body&& body) {
 #pragma omp parallel
