@@ -717,6 +717,52 @@ TEST(Flaws, SeedReproducibilityAndGroups) {
     }
 }
 
+// Fewer flaws only stretch the strain scale (docs/paper-reproduction.md, "Why fewer flaws do not
+// give more damage in this model"): with the same seed, the flaw table at k / f is the table at k
+// with every threshold times f^(1/m), and eq. 19 driven by the same history in units of the
+// thresholds, eps(t) = s(t) (k V)^(-1/m), grows the same damage for every k, because alpha is
+// proportional to k (eq. 20).
+TEST(Damage, FewerFlawsOnlyStretchTheStrainScale) {
+    const std::uint32_t N = 400;
+    std::vector<std::uint32_t> ids(N);
+    for (std::uint32_t i = 0; i < N; ++i) ids[i] = i;
+    const double V = 2.7e-7, m = 9, C_g = 45;
+    const double k_many = 1e26, k_few = 1e22;
+    FlawTable many, few;
+    many.add_group(ids, V, k_many, m, 3);
+    few.add_group(ids, V, k_few, m, 3);
+    many.finish(N);
+    few.finish(N);
+    const double stretch = std::pow(k_many / k_few, 1 / m);  // 2.78
+    for (std::uint32_t i = 0; i < N; ++i) {
+        const auto a = many.of(i), b = few.of(i);
+        ASSERT_EQ(a.size(), b.size());
+        for (std::size_t q = 0; q < a.size(); ++q) EXPECT_NEAR(b[q], stretch * a[q], 1e-12 * b[q]);
+    }
+    // The same loading history in the flaws' units, s(t) rising to 5 over 10 microseconds, on
+    // the particle with the most flaws: the damage grows the same, through its cap and past it.
+    std::uint32_t busy = 0;
+    for (std::uint32_t i = 0; i < N; ++i)
+        if (many.total(i) > many.total(busy)) busy = i;
+    const double scale_many = std::pow(k_many * V, -1 / m), scale_few = std::pow(k_few * V, -1 / m);
+    const double alpha_many = grady_kipp_alpha(C_g, k_many, m),
+                 alpha_few = grady_kipp_alpha(C_g, k_few, m);
+    double D_many = 0, D_few = 0;
+    const int steps = 20000;
+    const double dt = 1e-5 / steps;
+    for (int n = 0; n < steps; ++n) {
+        const double s = 5.0 * (n + 0.5) / steps;
+        const double eps_many = s * scale_many, eps_few = s * scale_few;
+        D_many = grow_damage(D_many, eps_many, alpha_many, m, many.active(busy, eps_many),
+                             many.total(busy), dt);
+        D_few = grow_damage(D_few, eps_few, alpha_few, m, few.active(busy, eps_few),
+                            few.total(busy), dt);
+        ASSERT_EQ(many.active(busy, eps_many), few.active(busy, eps_few)) << "s " << s;
+        EXPECT_NEAR(D_few, D_many, 1e-9) << "s " << s;
+    }
+    EXPECT_GT(D_many, 0.5);  // the history does break the particle
+}
+
 // ---------------------------------------------------------------------------------------------
 // Artificial stress and viscosity
 
