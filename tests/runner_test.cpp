@@ -168,6 +168,23 @@ TEST(Runner, ResumeWithoutCheckpointIsAnInputError) {
     fs::remove_all(dir);
 }
 
+// A run.json that parses but lacks a key (or has one of the wrong type) names the file.
+TEST(Runner, ResumeFromADamagedRunJsonNamesTheFile) {
+    const fs::path dir = fresh_dir("damaged");
+    fs::create_directories(dir);
+    for (const char* text : {R"({})", R"({"scene_text": 3})", "{not json"}) {
+        std::ofstream(dir / "run.json") << text;
+        try {
+            resume_run(dir, RunOptions{});
+            FAIL() << "expected an InputError for " << text;
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("run.json is damaged"), std::string::npos)
+                << e.what();
+        }
+    }
+    fs::remove_all(dir);
+}
+
 // A solid scene (gummy with a brittle candy core under a platen) resumed from a checkpoint
 // ends bitwise identical to the uninterrupted run: the stress, plastic strain and damage fields
 // are checkpointed, the flaws are drawn again from the same seed.

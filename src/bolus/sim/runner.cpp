@@ -465,18 +465,19 @@ RunResult resume_run(const fs::path& dir, RunOptions options) {
     std::ifstream in(dir / "run.json");
     if (!in)
         throw InputError(fmt::format("{}: not a bolus run folder (no run.json)", dir.string()));
-    nlohmann::json run;
+    // A missing key or a value of the wrong type is a damaged file too, named as such.
+    SceneSource source;
+    double end_time = 0;
     try {
-        run = nlohmann::json::parse(in);
-    } catch (const std::exception& e) {
-        throw InputError(
-            fmt::format("{}: run.json is damaged: {}", (dir / "run.json").string(), e.what()));
+        const nlohmann::json run = nlohmann::json::parse(in);
+        source = {run.at("scene_text"), run.at("scene_name"), run.at("base_dir").get<std::string>(),
+                  run.at("overrides").get<std::vector<std::string>>()};
+        end_time = run.at("end_time").get<double>();
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError(fmt::format("{} is damaged: {}", (dir / "run.json").string(), e.what()));
     }
-    const SceneSource source{run.at("scene_text"), run.at("scene_name"),
-                             run.at("base_dir").get<std::string>(),
-                             run.at("overrides").get<std::vector<std::string>>()};
     options.out_dir = dir;
-    if (!options.end_time) options.end_time = run.at("end_time").get<double>();
+    if (!options.end_time) options.end_time = end_time;
     Session session(source, options, true);
     session.resume();
     session.progress_first_step_ = session.sim_.step_count();
