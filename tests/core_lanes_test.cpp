@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "bolus/core/lanes.hpp"
@@ -76,6 +78,27 @@ TEST(FloatLanes, LoadTransposedGivesOneVectorPerFieldOfTheIndexedRecords) {
         for (int q = 0; q < float_lane_count; ++q)
             EXPECT_EQ(m[f][q], 100.0f * index[static_cast<std::size_t>(q)] + f)
                 << "field " << f << ", lane " << q;
+}
+
+// lane_sums reduces many vectors together and must give each lane_sum bitwise, for any count
+// (a part-filled last group included): random lanes over 80 binary orders of magnitude and
+// both signs. Over 24 orders the double sums of sixteen floats are exact in any order, and a
+// different order of the additions would not show (swapping two lanes in round 1 of the tree
+// gives 75 mismatches here, none over 24 orders).
+TEST(FloatLanes, SumsOfManyVectorsAreEachLaneSumBitwise) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> mantissa(-1.0f, 1.0f);
+    std::uniform_int_distribution<int> exponent(-20, 20);
+    for (std::size_t n = 1; n <= 23; ++n) {
+        std::vector<FloatLanes> v(n);
+        for (auto& x : v)
+            for (int q = 0; q < float_lane_count; ++q)
+                x[q] = std::ldexp(mantissa(rng), 2 * exponent(rng));
+        std::vector<double> out(n, -1.0);
+        lane_sums(v.data(), n, out.data());
+        for (std::size_t q = 0; q < n; ++q)
+            EXPECT_EQ(out[q], lane_sum(v[q])) << "n " << n << ", vector " << q;
+    }
 }
 
 TEST(FloatLanes, SumInDoubleAnyAndSquareRootAcrossTheLanes) {

@@ -227,19 +227,68 @@ inline bool any_float_lane(FloatLaneBits m) {
 #endif
 }
 
+// The float lanes' two halves in double, added: lanes q and q + lane_count.
+// (With AVX-512, the intrinsics: GCC 12 splits __builtin_convertvector of eight floats into
+// four 128-bit conversions and their inserts. The masked form, all lanes set: the unmasked one
+// trips -Wmaybe-uninitialized.)
+inline Lanes widened_halves(FloatLanes x) {
+#if defined(__AVX512F__)
+    using Float8 = float __attribute__((vector_size(32)));
+    const __m256 lo = Float8(__builtin_shufflevector(x, x, 0, 1, 2, 3, 4, 5, 6, 7)),
+                 hi = Float8(__builtin_shufflevector(x, x, 8, 9, 10, 11, 12, 13, 14, 15));
+    return Lanes(_mm512_mask_cvtps_pd(_mm512_setzero_pd(), 0xFF, lo)) +
+           Lanes(_mm512_mask_cvtps_pd(_mm512_setzero_pd(), 0xFF, hi));
+#else
+    const __m256 v = x;
+    return Lanes(_mm256_cvtps_pd(_mm256_castps256_ps128(v))) +
+           Lanes(_mm256_cvtps_pd(_mm256_extractf128_ps(v, 1)));
+#endif
+}
+
 // The sum of the lanes in double precision, always in the same order: lanes q and q + 8 first
 // (with sixteen), then eight as ((0 + 4) + (2 + 6)) + ((1 + 5) + (3 + 7)).
 inline double lane_sum(FloatLanes x) {
+    return lane_sum(widened_halves(x));
+}
+
+// out[q] = lane_sum(v[q]) for q < n, bitwise: the same additions in the same order, but the
+// vectors reduced lane_count at a time by a transpose-like tree, each round adding two
+// two-input shuffles of a pair of vectors. With AVX-512, eight sums then take 7 adds and 14
+// shuffles after widening, against 24 and 24 one at a time (docs/performance.md: one at a time,
+// the horizontal sums had about 17 % of the bond pass's samples).
+[[gnu::always_inline]] inline void lane_sums(const FloatLanes* v, std::size_t n, double* out) {
+    constexpr std::size_t group = lane_count;
+    for (std::size_t first = 0; first < n; first += group) {
+        Lanes d[group];
+        for (std::size_t k = 0; k < group; ++k)
+            d[k] = first + k < n ? widened_halves(v[first + k]) : Lanes{};
 #if defined(__AVX512F__)
-    using Float8 = float __attribute__((vector_size(32)));
-    const Float8 lo = __builtin_shufflevector(x, x, 0, 1, 2, 3, 4, 5, 6, 7),
-                 hi = __builtin_shufflevector(x, x, 8, 9, 10, 11, 12, 13, 14, 15);
-    return lane_sum(__builtin_convertvector(lo, Lanes) + __builtin_convertvector(hi, Lanes));
+        // Round 1, pairs (2p, 2p + 1): lanes 0-3 hold x_i + x_{i+4} of the first, 4-7 of the
+        // second. Round 2 then takes i and i + 2, round 3 i and i + 1, as lane_sum does.
+        Lanes u[4];
+        for (std::size_t p = 0; p < 4; ++p)
+            u[p] = __builtin_shuffle(d[2 * p], d[2 * p + 1], LaneBits{0, 1, 2, 3, 8, 9, 10, 11}) +
+                   __builtin_shuffle(d[2 * p], d[2 * p + 1], LaneBits{4, 5, 6, 7, 12, 13, 14, 15});
+        Lanes z[2];
+        for (std::size_t p = 0; p < 2; ++p)
+            z[p] = __builtin_shuffle(u[2 * p], u[2 * p + 1], LaneBits{0, 1, 8, 9, 4, 5, 12, 13}) +
+                   __builtin_shuffle(u[2 * p], u[2 * p + 1], LaneBits{2, 3, 10, 11, 6, 7, 14, 15});
+        const Lanes r = __builtin_shuffle(z[0], z[1], LaneBits{0, 8, 2, 10, 4, 12, 6, 14}) +
+                        __builtin_shuffle(z[0], z[1], LaneBits{1, 9, 3, 11, 5, 13, 7, 15});
+        constexpr std::size_t source[group] = {0, 4, 2, 6, 1, 5, 3, 7};  // r's lanes: bits reversed
 #else
-    const __m256 v = x;
-    return lane_sum(Lanes(_mm256_cvtps_pd(_mm256_castps256_ps128(v))) +
-                    Lanes(_mm256_cvtps_pd(_mm256_extractf128_ps(v, 1))));
+        // Round 1, pairs (0, 1) and (2, 3): x_i + x_{i+2}; round 2: i and i + 1.
+        Lanes u[2];
+        for (std::size_t p = 0; p < 2; ++p)
+            u[p] = __builtin_shuffle(d[2 * p], d[2 * p + 1], LaneBits{0, 1, 4, 5}) +
+                   __builtin_shuffle(d[2 * p], d[2 * p + 1], LaneBits{2, 3, 6, 7});
+        const Lanes r = __builtin_shuffle(u[0], u[1], LaneBits{0, 4, 2, 6}) +
+                        __builtin_shuffle(u[0], u[1], LaneBits{1, 5, 3, 7});
+        constexpr std::size_t source[group] = {0, 2, 1, 3};
 #endif
+        for (std::size_t k = 0; k < group; ++k)
+            if (first + source[k] < n) out[first + source[k]] = r[k];
+    }
 }
 
 // Eight 32-byte rows to eight columns: the 8 x 8 transpose of AVX's unpacks, shuffles and
@@ -307,6 +356,10 @@ inline double lane_sum(FloatLanes x) {
     double d[8];
     for (int q = 0; q < 8; ++q) d[q] = x[q];
     return ((d[0] + d[4]) + (d[2] + d[6])) + ((d[1] + d[5]) + (d[3] + d[7]));
+}
+
+inline void lane_sums(const FloatLanes* v, std::size_t n, double* out) {
+    for (std::size_t q = 0; q < n; ++q) out[q] = lane_sum(v[q]);
 }
 
 inline void load_transposed(const void* base, std::size_t stride, const std::uint32_t* index,

@@ -329,13 +329,18 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
     }
 #pragma GCC diagnostic pop
     add_gradients();
-    out.acceleration += Vec3{lane_sum(ax), lane_sum(ay), lane_sum(az)};
-    out.density_rate += lane_sum(drho);
-    out.heating += 0.5 * state[i].m * lane_sum(heat);
+    // The twenty sums across their lanes together (lane_sums; the moment's six only with it).
+    const L lane_totals[20] = {ax,      ay,      az,      drho,    heat,    g[0][0], g[0][1],
+                               g[0][2], g[1][0], g[1][1], g[1][2], g[2][0], g[2][1], g[2][2],
+                               mxx,     myy,     mzz,     mxy,     mxz,     myz};
+    double total[20] = {};
+    lane_sums(lane_totals, moment ? 20 : 14, total);
+    out.acceleration += Vec3{total[0], total[1], total[2]};
+    out.density_rate += total[3];
+    out.heating += 0.5 * state[i].m * total[4];
     for (int x = 0; x < 3; ++x)
-        for (int y = 0; y < 3; ++y) out.velocity_gradient(x, y) = lane_sum(g[x][y]);
-    out.moment = {lane_sum(mxx), lane_sum(myy), lane_sum(mzz),
-                  lane_sum(mxy), lane_sum(mxz), lane_sum(myz)};
+        for (int y = 0; y < 3; ++y) out.velocity_gradient(x, y) = total[5 + 3 * x + y];
+    out.moment = {total[14], total[15], total[16], total[17], total[18], total[19]};
     return out;
 }
 
@@ -407,15 +412,31 @@ RateWorkspace::NeighbourhoodSums neighbourhood_sums(const K kernel, std::size_t 
         }
 #pragma GCC diagnostic pop
     }
-    auto tensor = [](const L(&c)[6]) {
-        return SymTensor3{lane_sum(c[0]), lane_sum(c[1]), lane_sum(c[2]),
-                          lane_sum(c[3]), lane_sum(c[4]), lane_sum(c[5])};
+    // The sums across their lanes together (lane_sums), those that were taken.
+    L lane_totals[19];
+    std::size_t taken = 0;
+    lane_totals[taken++] = weight;
+    auto take = [&](bool on, const L(&c)[6]) {
+        if (on)
+            for (int k = 0; k < 6; ++k) lane_totals[taken++] = c[k];
+    };
+    take(smoothed, stress);
+    take(torque_free, moment);
+    take(artificial, artificial_moment);
+    double total[19] = {};
+    lane_sums(lane_totals, taken, total);
+    std::size_t next = 1;
+    auto tensor = [&](bool on, SymTensor3& t) {
+        if (!on) return;
+        t = {total[next],     total[next + 1], total[next + 2],
+             total[next + 3], total[next + 4], total[next + 5]};
+        next += 6;
     };
     RateWorkspace::NeighbourhoodSums out;
-    out.weight = lane_sum(weight);
-    if (smoothed) out.stress = tensor(stress);
-    if (torque_free) out.moment = tensor(moment);
-    if (artificial) out.artificial_moment = tensor(artificial_moment);
+    out.weight = total[0];
+    tensor(smoothed, out.stress);
+    tensor(torque_free, out.moment);
+    tensor(artificial, out.artificial_moment);
     return out;
 }
 
