@@ -155,41 +155,6 @@ TEST(Neighbours, SplitByGroupGivesFullListsWithinAndHalfListsAcrossAtAnyThreadCo
     set_thread_count(threads_before);
 }
 
-// nearest_first: each list the same set, its partners within the radius first, both parts in
-// ascending order, across a periodic axis too.
-TEST(Neighbours, NearestFirstPutsThePartnersWithinTheRadiusFirstInOrder) {
-    const PeriodicBox box{{0, 0, 0}, {0.5, 0.5, 0.4}, {true, false, false}};
-    const double radius = 0.07, inner = 0.05;
-    CellGrid grid;
-    const auto points =
-        sort_into_cells(random_points(2000, box.min, box.max, 31), radius, box, grid);
-    NeighbourLists half;
-    half.build(points, grid, radius, box, true);
-    const std::size_t n = points.size();
-    const std::vector<std::int32_t> group(n, 0);
-    NeighbourLists within, across;
-    NeighbourLists::split_by_group(half, group, within, across);
-    std::vector<std::vector<std::uint32_t>> near_expected(n), far_expected(n);
-    std::size_t wrapped = 0;
-    for (std::size_t i = 0; i < n; ++i)
-        for (const std::uint32_t j : within.of(i)) {
-            const double r2 = norm2(box.separation(points[i], points[j]));
-            wrapped += norm2(points[i] - points[j]) >= radius * radius;
-            (r2 < inner * inner ? near_expected : far_expected)[i].push_back(j);
-        }
-    ASSERT_GT(wrapped, 0u);  // some pairs are across the periodic axis
-    within.nearest_first(points, inner, box);
-    std::size_t both = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        std::vector<std::uint32_t> expected = near_expected[i];
-        expected.insert(expected.end(), far_expected[i].begin(), far_expected[i].end());
-        const auto w = within.of(i);
-        ASSERT_EQ(std::vector<std::uint32_t>(w.begin(), w.end()), expected) << "particle " << i;
-        both += !near_expected[i].empty() && !far_expected[i].empty();
-    }
-    EXPECT_GT(both, n / 2);  // the order matters in most lists
-}
-
 TEST(Neighbours, PeriodicAxisWithFewCells) {
     // Only two cells across the periodic axis: each cell must still be visited once.
     const auto points = random_points(400, {0, 0, 0}, {0.25, 1, 1}, 3);

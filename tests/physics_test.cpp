@@ -184,16 +184,14 @@ constexpr std::size_t lattice_centre = 3 * 64 + 3 * 8 + 3;
 struct CloudLists {
     NeighbourLists pairs, wall_pairs;
 };
-// The lists out to the support 2h, or with a skin beyond it (radius = list_factor 2h).
-CloudLists lists_without_walls(const std::vector<Vec3>& x, double h, double list_factor = 1) {
+CloudLists lists_without_walls(const std::vector<Vec3>& x, double h) {
     const PeriodicBox box;
-    const double radius = list_factor * 2 * h;
     CellGrid grid, empty_grid;
-    grid.build(x, radius, box);
+    grid.build(x, 2 * h, box);
     empty_grid.build({}, 1.0, box);
     CloudLists l;
-    l.pairs.build(x, grid, radius, box, true);
-    l.wall_pairs.build_cross(x, {}, {}, empty_grid, radius, box);
+    l.pairs.build(x, grid, 2 * h, box, true);
+    l.wall_pairs.build_cross(x, {}, {}, empty_grid, 2 * h, box);
     return l;
 }
 
@@ -666,12 +664,9 @@ TEST(Rates, BondsApartMatchTheHalfListPass) {
         deviatoric[i] = S;
     }
     const SolidView sv{material, body, deviatoric, damage, {{50.0, 1e6}, {80.0, 2e6}}, {}, {}};
-    // Lists with a skin, the partners within the support first (as Simulation lists them): the
-    // bond pass skips the blocks of partners all beyond the support.
-    const CloudLists l = lists_without_walls(c.x, 0.013, 1.3);
+    const CloudLists l = lists_without_walls(c.x, 0.013);
     NeighbourLists within, across;
     NeighbourLists::split_by_group(l.pairs, group, within, across);
-    within.nearest_first(c.x, 2 * 0.013, PeriodicBox{});
     ASSERT_GT(within.pair_count(), across.pair_count());
     ASSERT_GT(across.pair_count(), 0u);
 

@@ -212,34 +212,6 @@ void NeighbourLists::sort_each_list() {
     });
 }
 
-void NeighbourLists::nearest_first(std::span<const Vec3> points, double radius,
-                                   const PeriodicBox& box) {
-    const double r2 = radius * radius;
-    const bool periodic = box.any();
-    const std::size_t n = offsets_.empty() ? 0 : offsets_.size() - 1;
-#pragma omp parallel
-    {
-        std::vector<std::uint32_t> beyond;  // a list's partners beyond the radius, in order
-#pragma omp for schedule(static)
-        for (long long ii = 0; ii < static_cast<long long>(n); ++ii) {
-            const std::size_t i = static_cast<std::size_t>(ii);
-            const Vec3 xi = points[i];
-            std::uint32_t* const first = indices_.data() + offsets_[i];
-            std::uint32_t* const last = indices_.data() + offsets_[i + 1];
-            beyond.clear();
-            std::uint32_t* near = first;
-            for (std::uint32_t* p = first; p != last; ++p) {
-                const Vec3 r = periodic ? box.separation(xi, points[*p]) : xi - points[*p];
-                if (norm2(r) < r2)
-                    *near++ = *p;
-                else
-                    beyond.push_back(*p);
-            }
-            std::copy(beyond.begin(), beyond.end(), near);
-        }
-    }
-}
-
 void NeighbourLists::split_by_group(const NeighbourLists& half, std::span<const std::int32_t> group,
                                     NeighbourLists& within, NeighbourLists& across) {
     const std::size_t n = half.offsets_.empty() ? 0 : half.offsets_.size() - 1;

@@ -165,11 +165,6 @@ class NeighbourLists {
     // order), every other pair into `across` as half lists.
     static void split_by_group(const NeighbourLists& half, std::span<const std::int32_t> group,
                                NeighbourLists& within, NeighbourLists& across);
-    // Reorders each particle's list so that its partners within `radius` of it now come first,
-    // each part still in ascending order. A pass over lists in blocks of partners can then skip
-    // a block whose partners all lie beyond the radius (physics/bonded_pairs.hpp): with the
-    // skin's pairs last, the list's last, part-filled block is mostly such a block.
-    void nearest_first(std::span<const Vec3> points, double radius, const PeriodicBox& box);
     // Replaces every listed index j by map[j] (renumbering the listed set).
     void remap(std::span<const std::uint32_t> map) {
         for (std::uint32_t& j : indices_) j = map[j];

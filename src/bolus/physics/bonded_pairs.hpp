@@ -12,9 +12,8 @@
 // f_ab^n and R Gray's artificial stress (solid/artificial_stress.hpp); with shepard_stress T_ab
 // is scaled by (S_a^-1 + S_b^-1) / 2 and with torque_free_stress (k_a + k_b) x r_ab F is added
 // (rates.cpp, torque_free_stress.hpp). These are the bonded pairs of rates.cpp's half-list pass,
-// the same terms, from full lists of the pairs within each body (NeighbourLists::split_by_group,
-// the partners within the support at the list's build first: nearest_first): each pair is
-// computed from both sides, and nothing is added to the partner. The two sides'
+// the same terms, from full lists of the pairs within each body (NeighbourLists::split_by_group):
+// each pair is computed from both sides, and nothing is added to the partner. The two sides'
 // pair forces are equal and opposite to the last bit (the same operations on negated
 // separations); each particle's sums depend on its own list alone, not on how the particles are
 // shared among threads.
@@ -169,14 +168,20 @@ inline const std::uint32_t* block_partners(std::span<const std::uint32_t> list, 
     return tail;
 }
 
-// Record line `line` (0-3) of a block of partners, transposed into one vector per field
-// (core/lanes.hpp): 0 the anchor, offset, rho and m; 1 v, V and sigma / rho^2; 2 sigma / rho^2
-// and R; 3 the bond, c, the Shepard scale and the spin.
-inline void load_bond_line(const RateWorkspace::BondRecord* record, const std::uint32_t* jj,
-                           std::size_t line, FloatLanes (&out)[float_record_fields]) {
-    constexpr std::size_t line_bytes = 32;
+// The record lines of a block of partners, each transposed into one vector per field
+// (core/lanes.hpp): the first two always, the third and the fourth where asked.
+inline void load_bond_lines(const RateWorkspace::BondRecord* record, const std::uint32_t* jj,
+                            bool third, bool fourth, FloatLanes (&a)[float_record_fields],
+                            FloatLanes (&b)[float_record_fields],
+                            FloatLanes (&t)[float_record_fields],
+                            FloatLanes (&e)[float_record_fields]) {
+    constexpr std::size_t line = 32;  // bytes: the records' lines
+    constexpr std::size_t stride = sizeof(RateWorkspace::BondRecord);
     const char* const base = reinterpret_cast<const char*>(record);
-    load_transposed(base + line * line_bytes, sizeof(RateWorkspace::BondRecord), jj, out);
+    load_transposed(base, stride, jj, a);                         // anchor, offset, rho, m
+    load_transposed(base + line, stride, jj, b);                  // v, V, sigma / rho^2
+    if (third) load_transposed(base + 2 * line, stride, jj, t);   // sigma / rho^2, R
+    if (fourth) load_transposed(base + 3 * line, stride, jj, e);  // bond, c, Shepard, spin
 }
 
 // The sums of particle i over `list` (its partners of the same body), i intact or not, from
@@ -251,17 +256,16 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
         // false -Wmaybe-uninitialized).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-        // The positions first: a block whose partners all lie beyond the support (the lists
-        // put the skin's partners last) reads nothing more.
         L a[float_record_fields], b[float_record_fields], t[float_record_fields],
             e[float_record_fields];
-        load_bond_line(record, jj, 0, a);
+        load_bond_lines(record, jj, true, fourth_line, a, b, t, e);
         L rx, ry, rz;
         x_i.separation(a, rx, ry, rz);
+        const L vx = vx_i - b[0], vy = vy_i - b[1], vz = vz_i - b[2];
+        const L rho_j = a[6];
         const L r2 = rx * rx + ry * ry + rz * rz;
         FloatLaneBits bonded = lane_index < static_cast<int>(len);
         if (any_broken) {
-            load_bond_line(record, jj, 3, e);
             const FloatLaneBits broken = bonded & (e[0] != bond_i) & (r2 < cutoff2);
             for (std::size_t q = 0; q < len; ++q)
                 if (broken[q])
@@ -271,11 +275,6 @@ BondSums bond_sums(const K kernel, std::size_t i, std::span<const std::uint32_t>
         }
         const FloatLaneBits inside = bonded & (r2 < cutoff2);
         if (!any_float_lane(inside)) continue;
-        load_bond_line(record, jj, 1, b);
-        load_bond_line(record, jj, 2, t);
-        if (fourth_line && !any_broken) load_bond_line(record, jj, 3, e);
-        const L vx = vx_i - b[0], vy = vy_i - b[1], vz = vz_i - b[2];
-        const L rho_j = a[6];
         // One division serves the kernel's 1 / r, Monaghan's 1 / (r^2 + eta^2) and 1 / rho_ab.
         const L root = lane_sqrt(r2);
         const L r = root > r_min ? root : r_min;
@@ -386,18 +385,13 @@ RateWorkspace::NeighbourhoodSums neighbourhood_sums(const K kernel, std::size_t 
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
         L a[float_record_fields], b[float_record_fields], t[float_record_fields],
             e[float_record_fields];
-        load_bond_line(record, jj, 0, a);
+        load_bond_lines(record, jj, smoothed, any_broken, a, b, t, e);
         L rx, ry, rz;
         x_i.separation(a, rx, ry, rz);
         const L r2 = rx * rx + ry * ry + rz * rz;
         FloatLaneBits inside = (lane_index < static_cast<int>(len)) & (r2 < cutoff2);
-        if (any_broken) {
-            load_bond_line(record, jj, 3, e);
-            inside &= e[0] == bond_i;
-        }
+        if (any_broken) inside &= e[0] == bond_i;
         if (!any_float_lane(inside)) continue;
-        load_bond_line(record, jj, 1, b);
-        if (smoothed) load_bond_line(record, jj, 2, t);
         const L root = lane_sqrt(r2);
         const L r = root > r_min ? root : r_min;
         const L W = inside ? kernel.value_branchless(r) : zero;

@@ -507,8 +507,6 @@ void Simulation::rebuild_lists() {
         parallel_for(material.size(),
                      [&](std::size_t i) { body_group_[i] = material[i] >= 0 ? body[i] : -1; });
         NeighbourLists::split_by_group(pairs_, body_group_, bonds_within_, bonds_across_);
-        // The skin's partners last, where the bond pass skips the blocks they fill alone.
-        bonds_within_.nearest_first(store_[f_.position], support_, box_);
     }
     const auto xs = store_[f_.position];
     position_at_build_.assign(xs.begin(), xs.end());
