@@ -15,6 +15,11 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <thread>
+
 #include "bolus/app/sweep.hpp"
 #include "bolus/core/error.hpp"
 
@@ -154,6 +159,141 @@ TEST(Sweep, RunsValidVariantsReportsBadOneAndGathersProbes) {
     EXPECT_NE(json.find(fmt::format("scene.toml:{}: variant \\\"bad\\\"", bad_set_line)),
               std::string::npos)
         << json;
+}
+
+namespace {
+
+nlohmann::json read_json(const fs::path& file) {
+    return nlohmann::json::parse(test_files::read_file(file));
+}
+
+void write_json(const fs::path& file, const nlohmann::json& j) {
+    std::ofstream(file) << j.dump(2);
+}
+
+std::string status_of(const nlohmann::json& sweep, const std::string& name) {
+    for (const auto& v : sweep.at("variants"))
+        if (v.at("name") == name) return v.at("status");
+    return "absent";
+}
+
+// The time of the last row of a run's probes.csv.
+double last_probe_time(const fs::path& run) {
+    const auto rows = lines_of(test_files::read_file(run / "probes.csv"));
+    return rows.size() < 2 ? -1.0 : std::stod(fields_of(rows.back())[0]);
+}
+
+}  // namespace
+
+// sweep.json is there from the start; a resumed sweep keeps the variants that ended and
+// continues an interrupted one from its checkpoint, to the sweep's end time.
+TEST(Sweep, ResumeKeepsEndedVariantsAndContinuesAnInterruptedOne) {
+    if (!fs::exists(bolus_binary())) GTEST_SKIP() << "no bolus binary beside the tests";
+    const fs::path dir = test_files::fresh_dir("sweep_resume");
+    SweepOptions options;
+    options.scene = write_scene(dir, std::string(tank_scene) + tank_variants).string();
+    options.out_dir = dir / "out";
+    options.executable = bolus_binary();
+    options.end_time = 0.004;
+    options.quiet = true;
+    ASSERT_EQ(run_sweep(options), sweep_exit_some_failed);  // "bad" does not load
+    const fs::path json_file = options.out_dir / "sweep.json";
+    // As if the sweep had been stopped in "thick" and asked for a longer run.
+    nlohmann::json sweep = read_json(json_file);
+    sweep["options"]["end_time"] = 0.008;
+    for (auto& v : sweep["variants"])
+        if (v["name"] == "thick") v["status"] = "interrupted";
+    write_json(json_file, sweep);
+    const std::string thin_probes = test_files::read_file(options.out_dir / "thin" / "probes.csv");
+
+    SweepOptions resume;
+    resume.resume = options.out_dir;
+    resume.executable = bolus_binary();
+    resume.quiet = true;
+    EXPECT_EQ(run_sweep(resume), sweep_exit_some_failed);
+    EXPECT_EQ(test_files::read_file(options.out_dir / "thin" / "probes.csv"), thin_probes);
+    EXPECT_NEAR(last_probe_time(options.out_dir / "thick"), 0.008, 1e-3);
+    const auto thick = read_json(options.out_dir / "thick" / "summary.json");
+    EXPECT_NE(thick.at("resumed_from").get<std::string>(), "");  // continued, not restarted
+    sweep = read_json(json_file);
+    EXPECT_EQ(status_of(sweep, "thin"), "ok");
+    EXPECT_EQ(status_of(sweep, "thick"), "ok");
+    EXPECT_EQ(status_of(sweep, "bad"), "failed");
+    const auto summary = lines_of(test_files::read_file(options.out_dir / "sweep_summary.csv"));
+    ASSERT_EQ(summary.size(), 4u);
+    EXPECT_EQ(summary[2].rfind("thick,ok,0,", 0), 0u) << summary[2];
+}
+
+// A stop asked of a running sweep reaches its running variant, which writes a checkpoint;
+// the sweep starts no more, says so in sweep.json, and --resume finishes both.
+TEST(Sweep, AStopInterruptsTheRunningVariantAndResumeFinishesTheSweep) {
+    if (!fs::exists(bolus_binary())) GTEST_SKIP() << "no bolus binary beside the tests";
+    const fs::path dir = test_files::fresh_dir("sweep_stop");
+    SweepOptions options;
+    options.scene = write_scene(dir, std::string(tank_scene) + tank_variants).string();
+    options.out_dir = dir / "out";
+    options.executable = bolus_binary();
+    options.end_time = 100.0;  // far beyond where the stop comes
+    options.only = {"thin", "thick"};
+    options.jobs = 1;
+    options.quiet = true;
+    int rc = -1;
+    std::thread sweep_thread([&] { rc = run_sweep(options); });
+    const fs::path thin = options.out_dir / "thin";
+    for (int k = 0; k < 3000 && !(fs::exists(thin / "probes.csv") && last_probe_time(thin) > 0);
+         ++k)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    request_sweep_stop();
+    sweep_thread.join();
+    EXPECT_EQ(rc, sweep_exit_interrupted);
+    const fs::path json_file = options.out_dir / "sweep.json";
+    nlohmann::json sweep = read_json(json_file);
+    EXPECT_EQ(status_of(sweep, "thin"), "interrupted");
+    EXPECT_EQ(status_of(sweep, "thick"), "pending");
+    EXPECT_NE(test_files::read_file(thin / "log.txt").find("interrupted at"), std::string::npos);
+    const double stopped_at = last_probe_time(thin);
+    ASSERT_GT(stopped_at, 0);
+    ASSERT_LT(stopped_at, 50.0);
+
+    // Resume to a little past the stop (the sweep's own 100 s would take minutes).
+    sweep["options"]["end_time"] = stopped_at + 0.004;
+    write_json(json_file, sweep);
+    SweepOptions resume;
+    resume.resume = options.out_dir;
+    resume.executable = bolus_binary();
+    resume.quiet = true;
+    EXPECT_EQ(run_sweep(resume), 0);
+    sweep = read_json(json_file);
+    EXPECT_EQ(status_of(sweep, "thin"), "ok");
+    EXPECT_EQ(status_of(sweep, "thick"), "ok");
+    EXPECT_NE(read_json(thin / "summary.json").at("resumed_from").get<std::string>(), "");
+    EXPECT_EQ(read_json(options.out_dir / "thick" / "summary.json")
+                  .at("resumed_from")
+                  .get<std::string>(),
+              "");
+    EXPECT_NEAR(last_probe_time(thin), stopped_at + 0.004, 2.5e-3);
+    // The first run's log is kept, the resumed run's added after it.
+    EXPECT_NE(test_files::read_file(thin / "log.txt").find("interrupted at"), std::string::npos);
+}
+
+TEST(Sweep, ResumeOfAFolderWithoutSweepJsonIsAnInputError) {
+    const fs::path dir = test_files::fresh_dir("sweep_resume_none");
+    SweepOptions options;
+    options.resume = dir;
+    try {
+        run_sweep(options);
+        FAIL() << "expected an InputError";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("no sweep.json"), std::string::npos) << e.what();
+    }
+    std::ofstream(dir / "sweep.json") << R"({"options": {"scene": "x"}})";
+    try {
+        run_sweep(options);
+        FAIL() << "expected an InputError";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("sweep.json is damaged"), std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(Sweep, FailedProcessesAreReportedWithExitCodeAndLog) {

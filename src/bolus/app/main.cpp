@@ -1,5 +1,5 @@
 // The `bolus` command line. Exit codes: 0 done, 1 bad input, 2 numerical failure, 3 a sweep in
-// which some variant failed.
+// which some variant failed, 130 a run or sweep stopped by SIGINT or SIGTERM (resumable).
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
@@ -176,15 +176,17 @@ int main(int argc, char** argv) {
         "sweep",
         "Run every [[variant]] of a scene as its own run, a few at a time, and gather "
         "their probes (exit 3 when a variant failed)");
-    sweep
-        ->add_option("scene", sweep_options.scene,
-                     "Scene file or built-in scene name (see `bolus list`)")
-        ->required();
+    sweep->add_option("scene", sweep_options.scene,
+                      "Scene file or built-in scene name (see `bolus list`)");
+    sweep->add_option("--resume", sweep_options.resume,
+                      "Continue the stopped sweep in this folder, as it was set up: its ended "
+                      "variants kept, its stopped ones from their checkpoints");
     sweep->add_option("--out,-o", sweep_options.out_dir,
                       "Output folder (default: out/<scene name>-sweep)");
     sweep
         ->add_option("--jobs", sweep_options.jobs,
-                     "Variants run at once, each with cores / jobs threads (default: 2)")
+                     "Variants run at once, each with cores / jobs threads (default: 2, or "
+                     "the resumed sweep's)")
         ->check(CLI::PositiveNumber);
     sweep
         ->add_option("--end-time", sweep_end_time,
@@ -289,6 +291,16 @@ int main(int argc, char** argv) {
             return 0;
         }
         if (*sweep) {
+            if (sweep_options.resume.empty() && sweep_options.scene.empty())
+                throw bolus::InputError(
+                    "bolus sweep: give a scene file or built-in name (see `bolus list`), or "
+                    "--resume DIR");
+            if (!sweep_options.resume.empty() &&
+                (!sweep_options.scene.empty() || !sweep_options.overrides.empty() ||
+                 !sweep_options.only.empty() || sweep_end_time > 0 || sweep_options.list_only))
+                throw bolus::InputError(
+                    "--resume continues a sweep as it was set up: give no scene, --set, --only, "
+                    "--end-time or --list");
             if (sweep_end_time > 0) sweep_options.end_time = sweep_end_time;
             return bolus::run_sweep(sweep_options);  // 0 all ok, 3 some variant failed
         }

@@ -9,8 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
+#include <csignal>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -45,9 +47,46 @@ struct VariantRun {
     fs::path dir;
     bool launched = false;
     bool ok = false;
+    bool interrupted = false;  // stopped by a stop to the sweep (its checkpoint written)
+    bool kept = false;         // (resume) ended in the earlier sweep: kept, not run again
+    bool continues = false;    // (resume) runs on from its own last checkpoint
     int exit_code = -1;  // the process's exit status; 128 + signal when killed; -1 not run
-    double wall_seconds = 0;
+    double wall_seconds = 0;  // over every sweep that ran it
     std::string error;
+};
+
+// sweep.json's word for where a variant stands.
+std::string status_of(const VariantRun& v) {
+    if (v.ok) return "ok";
+    if (v.interrupted) return "interrupted";
+    if (!v.error.empty() || v.exit_code >= 0) return "failed";
+    return v.launched ? "running" : "pending";
+}
+
+std::atomic<bool> sweep_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free);  // so a signal handler may set it
+
+extern "C" void on_sweep_signal(int) {
+    sweep_stop.store(true);
+}
+
+// SIGINT and SIGTERM ask the sweep to stop while it runs its variants; the handlers that were
+// there before come back after.
+class SweepSignals {
+  public:
+    SweepSignals()
+        : interrupt_(std::signal(SIGINT, on_sweep_signal)),
+          terminate_(std::signal(SIGTERM, on_sweep_signal)) {}
+    ~SweepSignals() {
+        std::signal(SIGINT, interrupt_ == SIG_ERR ? SIG_DFL : interrupt_);
+        std::signal(SIGTERM, terminate_ == SIG_ERR ? SIG_DFL : terminate_);
+    }
+    SweepSignals(const SweepSignals&) = delete;
+    SweepSignals& operator=(const SweepSignals&) = delete;
+
+  private:
+    void (*interrupt_)(int);
+    void (*terminate_)(int);
 };
 
 // ---- CSV ----------------------------------------------------------------------------------
@@ -235,6 +274,20 @@ std::string last_lines(const fs::path& path, int count) {
 
 std::vector<std::string> run_arguments(const SweepOptions& options, const VariantRun& variant,
                                        int threads) {
+    if (variant.continues) {  // its scene and overrides are in its own run.json
+        std::vector<std::string> args = {options.executable.string(),
+                                         "run",
+                                         "--resume",
+                                         variant.dir.string(),
+                                         "--quiet",
+                                         "--threads",
+                                         std::to_string(threads)};
+        if (options.end_time) {
+            args.push_back("--end-time");
+            args.push_back(number_text(*options.end_time));
+        }
+        return args;
+    }
     std::vector<std::string> args = {
         options.executable.string(), "run",     options.scene, "--out",
         variant.dir.string(),        "--quiet", "--threads",   std::to_string(threads)};
@@ -248,8 +301,9 @@ std::vector<std::string> run_arguments(const SweepOptions& options, const Varian
     return args;
 }
 
-// Starts `args` with stdout and stderr into `log`; returns its pid. Throws std::runtime_error.
-pid_t spawn_logged(const std::vector<std::string>& args, const fs::path& log) {
+// Starts `args` with stdout and stderr into `log` (after what it holds, with `append`); returns
+// its pid. Throws std::runtime_error.
+pid_t spawn_logged(const std::vector<std::string>& args, const fs::path& log, bool append) {
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -257,7 +311,7 @@ pid_t spawn_logged(const std::vector<std::string>& args, const fs::path& log) {
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+                                     O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
     pid_t pid = -1;
     const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
@@ -272,6 +326,15 @@ void report(const SweepOptions& options, std::string_view line) {
 }
 
 void finish(const SweepOptions& options, VariantRun& v, int status) {
+    const int signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+    if ((WIFEXITED(status) && WEXITSTATUS(status) == sweep_exit_interrupted) ||
+        signal == SIGINT || signal == SIGTERM) {
+        // Stopped (by the sweep's stop, or a stop of its own): resumable, not failed.
+        v.interrupted = true;
+        v.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + signal;
+        report(options, fmt::format("stopped {} ({:.1f} s)", v.name, v.wall_seconds));
+        return;
+    }
     if (WIFEXITED(status)) {
         v.exit_code = WEXITSTATUS(status);
         v.ok = v.exit_code == 0;
@@ -280,7 +343,6 @@ void finish(const SweepOptions& options, VariantRun& v, int status) {
                                   (v.dir / "log.txt").string(),
                                   last_lines(v.dir / "log.txt", log_tail_lines));
     } else {
-        const int signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
         v.exit_code = 128 + signal;
         v.error = fmt::format("bolus run was killed by signal {} ({}); the end of {}:{}", signal,
                               strsignal(signal), (v.dir / "log.txt").string(),
@@ -291,33 +353,50 @@ void finish(const SweepOptions& options, VariantRun& v, int status) {
                        v.ok ? "" : fmt::format(", exit code {}", v.exit_code)));
 }
 
-// Runs the launchable variants, at most options.jobs at once, until all have ended.
-void run_variants(const SweepOptions& options, std::vector<VariantRun>& variants, int threads) {
+// Runs the launchable variants, at most options.jobs at once, until all have ended or, once a
+// stop is asked for, until the running ones have stopped; `changed` after each start and end.
+template <class Changed>
+void run_variants(const SweepOptions& options, std::vector<VariantRun>& variants, int threads,
+                  Changed&& changed) {
     struct Running {
         std::size_t index;
         pid_t pid;
         Clock::time_point start;
     };
+    const SweepSignals signals;
     std::vector<Running> running;
     std::size_t next = 0;
+    bool stopping = false;
     while (true) {
-        while (static_cast<int>(running.size()) < options.jobs && next < variants.size()) {
+        if (!stopping && sweep_stop.load()) {
+            stopping = true;
+            report(options, "stop asked for: the running variants write checkpoints and stop");
+            for (const Running& r : running) kill(r.pid, SIGTERM);
+        }
+        while (!stopping && static_cast<int>(running.size()) < options.jobs &&
+               next < variants.size()) {
             VariantRun& v = variants[next];
             const std::size_t index = next++;
-            if (!v.error.empty()) continue;  // its overrides failed the check
-            fs::remove_all(v.dir);           // no stale probes.csv from an earlier sweep
-            make_folder(v.dir);
+            if (!v.error.empty() || v.kept) continue;  // failed the check, or ended before
+            if (!v.continues) {
+                fs::remove_all(v.dir);  // no stale probes.csv from an earlier sweep
+                make_folder(v.dir);
+            }
             try {
-                const pid_t pid =
-                    spawn_logged(run_arguments(options, v, threads), v.dir / "log.txt");
+                const pid_t pid = spawn_logged(run_arguments(options, v, threads),
+                                               v.dir / "log.txt", v.continues);
                 v.launched = true;
+                v.interrupted = false;
+                v.exit_code = -1;
                 running.push_back({index, pid, Clock::now()});
-                report(options, fmt::format("start  {} ({} thread{})", v.name, threads,
+                report(options, fmt::format("{} {} ({} thread{})",
+                                            v.continues ? "resume" : "start ", v.name, threads,
                                             threads == 1 ? "" : "s"));
             } catch (const std::runtime_error& e) {
                 v.error = e.what();
                 report(options, fmt::format("failed {}: {}", v.name, v.error));
             }
+            changed();
         }
         if (running.empty()) break;
         bool reaped = false;
@@ -329,7 +408,7 @@ void run_variants(const SweepOptions& options, std::vector<VariantRun>& variants
                 continue;
             }
             VariantRun& v = variants[it->index];
-            v.wall_seconds = std::chrono::duration<double>(Clock::now() - it->start).count();
+            v.wall_seconds += std::chrono::duration<double>(Clock::now() - it->start).count();
             if (r < 0) {
                 v.error = fmt::format("lost the process {}: {}", it->pid, std::strerror(errno));
                 report(options, fmt::format("failed {}: {}", v.name, v.error));
@@ -338,6 +417,7 @@ void run_variants(const SweepOptions& options, std::vector<VariantRun>& variants
             }
             it = running.erase(it);
             reaped = true;
+            changed();
         }
         if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
@@ -413,7 +493,7 @@ void write_summary_csv(const fs::path& path, const std::vector<VariantRun>& vari
         for (std::size_t i = 0; i < variants.size(); ++i) {
             const VariantRun& v = variants[i];
             std::vector<std::string> fields = {
-                v.name, v.ok ? "ok" : "failed", std::to_string(v.exit_code),
+                v.name, status_of(v), std::to_string(v.exit_code),
                 fmt::format("{:.3f}", v.wall_seconds), joined(v.overrides, "; ")};
             for (const auto& c : numeric) {
                 const std::size_t k =
@@ -454,7 +534,7 @@ void write_sweep_json(const fs::path& path, const SweepOptions& options, const S
     auto list = nlohmann::ordered_json::array();
     for (const auto& v : variants)
         list.push_back({{"name", v.name},
-                        {"status", v.ok ? "ok" : "failed"},
+                        {"status", status_of(v)},
                         {"exit_code", v.exit_code},
                         {"wall_seconds", v.wall_seconds},
                         {"folder", v.launched ? nlohmann::ordered_json(v.dir.string())
@@ -465,17 +545,76 @@ void write_sweep_json(const fs::path& path, const SweepOptions& options, const S
     write_file_atomically(path, j.dump(2) + '\n');
 }
 
+// The sweep in `dir` as its sweep.json recorded it: the options it ran with (into `options`)
+// and its variants, each kept where it ended, continued from its checkpoint where it was
+// stopped with one, and run afresh otherwise.
+std::vector<VariantRun> resumed_variants(const fs::path& dir, SweepOptions& options) {
+    const fs::path file = dir / "sweep.json";
+    if (!fs::exists(file))
+        throw InputError(fmt::format("{}: no sweep.json, so not a sweep folder (bolus sweep "
+                                     "writes it when it starts)",
+                                     dir.string()));
+    std::vector<VariantRun> variants;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(read_text(file));
+        const nlohmann::json& o = j.at("options");
+        options.scene = o.at("scene").get<std::string>();
+        if (o.at("end_time").is_number()) options.end_time = o.at("end_time").get<double>();
+        options.overrides = o.at("overrides").get<std::vector<std::string>>();
+        options.only = o.at("only").get<std::vector<std::string>>();
+        if (options.jobs == 0) options.jobs = o.at("jobs").get<int>();
+        for (const nlohmann::json& v : j.at("variants")) {
+            VariantRun run;
+            run.name = v.at("name").get<std::string>();
+            check_variant_name(file.string(), run.name);
+            run.overrides = v.at("overrides").get<std::vector<std::string>>();
+            run.dir = dir / run.name;
+            run.exit_code = v.at("exit_code").get<int>();
+            run.wall_seconds = v.at("wall_seconds").get<double>();
+            run.error = v.at("error").get<std::string>();
+            const std::string status = v.at("status").get<std::string>();
+            run.ok = status == "ok";
+            run.kept = status == "ok" || status == "failed";
+            run.launched = run.kept && !v.at("folder").is_null();
+            if (!run.kept) {  // pending, running when the sweep died, or interrupted
+                run.exit_code = -1;
+                run.error.clear();
+                const fs::path checkpoints = run.dir / "checkpoints";
+                run.continues = fs::exists(run.dir / "run.json") && fs::is_directory(checkpoints) &&
+                                !fs::is_empty(checkpoints);
+                if (!run.continues) run.wall_seconds = 0;
+            }
+            variants.push_back(std::move(run));
+        }
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError(fmt::format("{} is damaged: {}", file.string(), e.what()));
+    }
+    if (options.jobs < 1) options.jobs = 2;
+    return variants;
+}
+
 }  // namespace
+
+void request_sweep_stop() {
+    sweep_stop.store(true);
+}
 
 int run_sweep(const SweepOptions& given) {
     SweepOptions options = given;
-    if (options.jobs < 1)
+    if (options.jobs < 0)
         throw InputError(
             fmt::format("bolus sweep: --jobs must be at least 1 (got {})", options.jobs));
+    const bool resuming = !options.resume.empty();
+    std::vector<VariantRun> variants;
+    if (resuming) {
+        options.out_dir = options.resume;
+        variants = resumed_variants(options.resume, options);
+    }
+    if (options.jobs == 0) options.jobs = 2;
     const SceneSource source = read_scene_source(options.scene, options.overrides);
     const SceneConfig scene =
         load_scene_text(source.text, source.name, source.base_dir, source.overrides);
-    if (scene.variants.empty())
+    if (!resuming && scene.variants.empty())
         throw InputError(fmt::format(
             "{}: the scene has no variants to sweep: add [[variant]] tables, e.g.\n"
             "  [[variant]]\n  name = \"thicker\"\n  set = [\"fluid[0].viscosity=0.01\"]",
@@ -489,45 +628,64 @@ int run_sweep(const SweepOptions& given) {
                        v.overrides.empty() ? "(the scene as it is)" : joined(v.overrides, "  "));
         return 0;
     }
-    for (const auto& wanted : options.only)
-        if (std::find(names.begin(), names.end(), wanted) == names.end())
-            throw InputError(fmt::format("{}: no variant \"{}\" (the variants: {})", source.name,
-                                         wanted, joined(names, ", ")));
+    if (!resuming)
+        for (const auto& wanted : options.only)
+            if (std::find(names.begin(), names.end(), wanted) == names.end())
+                throw InputError(fmt::format("{}: no variant \"{}\" (the variants: {})",
+                                             source.name, wanted, joined(names, ", ")));
 
     if (options.out_dir.empty()) options.out_dir = fs::path("out") / (scene.name + "-sweep");
     if (options.executable.empty()) options.executable = fs::read_symlink("/proc/self/exe");
     if (!fs::exists(options.executable))
         throw InputError(
             fmt::format("bolus sweep: no bolus executable at {}", options.executable.string()));
+    // A scene file by its absolute path, so that --resume finds it from anywhere.
+    if (!resuming && fs::is_regular_file(options.scene))
+        options.scene = fs::absolute(options.scene).string();
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const int threads = std::max(1, cores / options.jobs);
 
-    std::vector<VariantRun> variants;
-    for (const auto& v : scene.variants) {
-        if (!options.only.empty() &&
-            std::find(options.only.begin(), options.only.end(), v.name) == options.only.end())
-            continue;
-        check_variant_name(source.name, v.name);
-        VariantRun run;
-        run.name = v.name;
-        run.overrides = v.overrides;
-        run.dir = options.out_dir / v.name;
-        if (auto error = check_variant(source, options.overrides, run)) {
-            run.error = *error;
-            report(options, fmt::format("failed {} (not run): {}", run.name, run.error));
+    if (!resuming)
+        for (const auto& v : scene.variants) {
+            if (!options.only.empty() &&
+                std::find(options.only.begin(), options.only.end(), v.name) == options.only.end())
+                continue;
+            check_variant_name(source.name, v.name);
+            VariantRun run;
+            run.name = v.name;
+            run.overrides = v.overrides;
+            run.dir = options.out_dir / v.name;
+            if (auto error = check_variant(source, options.overrides, run)) {
+                run.error = *error;
+                report(options, fmt::format("failed {} (not run): {}", run.name, run.error));
+            }
+            variants.push_back(std::move(run));
         }
-        variants.push_back(std::move(run));
-    }
 
     make_folder(options.out_dir);
-    run_variants(options, variants, threads);
+    const fs::path json_file = options.out_dir / "sweep.json";
+    auto write_json = [&] {
+        write_sweep_json(json_file, options, source, scene.name, threads, variants);
+    };
+    write_json();  // every variant pending: the folder says how far the sweep got
+    sweep_stop.store(false);
+    run_variants(options, variants, threads, write_json);
+    sweep_stop.store(false);
 
     const Gathered gathered = gather(variants);
     write_sweep_csv(options.out_dir / "sweep.csv", variants, gathered);
     write_summary_csv(options.out_dir / "sweep_summary.csv", variants, gathered);
-    write_sweep_json(options.out_dir / "sweep.json", options, source, scene.name, threads,
-                     variants);
+    write_json();
 
+    const auto stopped = std::count_if(variants.begin(), variants.end(), [](const VariantRun& v) {
+        return v.interrupted || (!v.ok && v.error.empty() && v.exit_code < 0);
+    });
+    if (stopped > 0) {
+        report(options, fmt::format("stopped with {} variant{} to go; continue with: bolus sweep "
+                                    "--resume {}",
+                                    stopped, stopped == 1 ? "" : "s", options.out_dir.string()));
+        return sweep_exit_interrupted;
+    }
     const auto failed =
         std::count_if(variants.begin(), variants.end(), [](const VariantRun& v) { return !v.ok; });
     report(options, fmt::format("{} of {} variants ok -> {}", variants.size() - failed,

@@ -15,6 +15,15 @@
 // variants run to the end either way. A failed run's partial probes.csv rows are gathered too.
 // A variant's folder left by an earlier sweep is removed before its run starts.
 //
+// sweep.json is written when the sweep starts (every variant "pending") and again as each
+// variant ends, so a sweep folder always says how far the sweep got. SIGINT or SIGTERM to the
+// sweep (or request_sweep_stop) passes the stop to the running variants, each of which writes a
+// checkpoint and stops ("interrupted"), starts no more, and returns sweep_exit_interrupted.
+// `bolus sweep --resume DIR` then continues the sweep as it was set up (its scene, overrides,
+// end time and variants, from DIR/sweep.json): it keeps the variants that ended (ok or
+// failed), continues each interrupted one from its last checkpoint (`bolus run --resume`, its
+// log appended to), and runs the rest from the start.
+//
 // Exit codes (the return value of run_sweep): 0 every variant ran to the end, 3 at least one
 // failed (see sweep_summary.csv); bad input to the sweep itself (no such scene, no variants, an
 // unknown name in `only`, bad global overrides) throws InputError, exit 1 in `bolus`.
@@ -30,7 +39,9 @@ namespace bolus {
 struct SweepOptions {
     std::string scene;                   // scene file or built-in name, as `bolus run` takes it
     std::filesystem::path out_dir;       // empty: out/<scene name>-sweep
-    int jobs = 2;                        // variants run at once (each gets cores / jobs threads)
+    std::filesystem::path resume;        // continue the sweep in this folder (scene etc. unused)
+    int jobs = 0;  // variants run at once (each gets cores / jobs threads); 0: 2, or on resume
+                   // the sweep's own
     std::optional<double> end_time;      // passed to every run as --end-time
     std::vector<std::string> overrides;  // --set key=value applied to every variant (first)
     std::vector<std::string> only;       // run only these variants (empty: all)
@@ -42,9 +53,16 @@ struct SweepOptions {
 // Exit code of a sweep in which some variant failed (0 done, 1 bad input and 2 numerical
 // failure are those of `bolus run`).
 inline constexpr int sweep_exit_some_failed = 3;
+// Exit code of a sweep that was asked to stop (128 + SIGINT, as `bolus run`'s).
+inline constexpr int sweep_exit_interrupted = 130;
 
-// Runs the sweep; returns 0 or sweep_exit_some_failed. Throws InputError on bad input to the
-// sweep itself (see above), std::runtime_error when an output file cannot be written.
+// Asks a running sweep to stop, as SIGINT and SIGTERM do (async-signal-safe).
+void request_sweep_stop();
+
+// Runs the sweep, or with options.resume continues one; returns 0, sweep_exit_some_failed or
+// sweep_exit_interrupted. Throws InputError on bad input to the sweep itself (see above; on
+// resume also a folder without a readable sweep.json), std::runtime_error when an output file
+// cannot be written.
 int run_sweep(const SweepOptions& options);
 
 }  // namespace bolus
