@@ -497,6 +497,29 @@ TEST(Damage, CapMonotonicityAndNoGrowth) {
 // damaged_stress: tensile principal values scale by 1 - D, compressive ones are kept (checked
 // through principal() of the result); D = 0 returns the input; D = 1 zeroes a purely tensile
 // tensor; a purely compressive tensor is unchanged.
+// flaws = "threshold": one flaw at eq. 22's threshold for the particle's own volume, active at
+// and above it; damage then grows uncapped to 1, where an explicit 1 of 10 active caps it.
+TEST(Damage, TheParticleThresholdIsEq22AndLeavesDamageUncapped) {
+    const double V = 8e-12, k = 1e26, m = 9;
+    const double threshold = std::pow(V * k, -1 / m);
+    EXPECT_NEAR(threshold, 0.022085, 1e-6);  // (8e14)^(-1/9)
+    EXPECT_EQ(threshold_flaws(0.99 * threshold, V, k, m).active, 0);
+    EXPECT_EQ(threshold_flaws(threshold, V, k, m).active, 1);
+    EXPECT_EQ(threshold_flaws(1.01 * threshold, V, k, m).total, 1);
+    // Fewer flaws, a higher threshold: (8e10)^(-1/9) at k = 1e22.
+    EXPECT_NEAR(threshold_flaws(0.05, V, 1e22, m).active, 0, 0);
+    EXPECT_EQ(threshold_flaws(0.07, V, 1e22, m).active, 1);
+    const double alpha = grady_kipp_alpha(45, k, m), strain = 2 * threshold;
+    const ThresholdFlaws f = threshold_flaws(strain, V, k, m);
+    double D = 0, capped = 0;
+    for (int step = 0; step < 100000 && D < 1; ++step) {
+        D = grow_damage(D, strain, alpha, m, f.active, f.total, 1e-6);
+        capped = grow_damage(capped, strain, alpha, m, 1, 10, 1e-6);
+    }
+    EXPECT_EQ(D, 1.0);
+    EXPECT_NEAR(capped, 0.1, 1e-12);
+}
+
 TEST(Damage, DamagedStressScalesTensilePart) {
     std::mt19937_64 rng(3);
     int mixed = 0;

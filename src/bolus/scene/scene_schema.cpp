@@ -398,6 +398,9 @@ Table wall_table() {
     return t;
 }
 
+constexpr std::pair<const char*, FlawModel> flaw_models[] = {
+    {"explicit", FlawModel::explicit_flaws}, {"threshold", FlawModel::particle_threshold}};
+
 constexpr std::pair<const char*, MouthConfig::Jaw> jaw_kinds[] = {
     {"still", MouthConfig::Jaw::still},
     {"bite", MouthConfig::Jaw::bite},
@@ -599,6 +602,15 @@ Table material_table() {
                            .with_unit("1")
                            .above(0)
                            .describe("The Weibull modulus m."));
+    t.params.push_back(
+        s::choice("flaws", names_of(flaw_models))
+            .with_default(std::string("explicit"))
+            .describe("Where damage may grow: \"explicit\", Benz & Asphaug's flaws (about N ln "
+                      "N over the body, the j-th at (j / (k V))^(1/m)), each particle's damage "
+                      "capped at its share of active flaws; or \"threshold\" (beyond the "
+                      "default), eq. 22 as the paper prints it: every particle grows damage "
+                      "wherever eps exceeds ((m / rho) k)^(-1/m) for its own volume, capped only "
+                      "at 1."));
     t.params.push_back(
         s::number("crack_speed")
             .optional()
@@ -1301,6 +1313,7 @@ class Converter {
             m.failure_strain = *eps_f;
         }
         m.weibull_modulus = r.number("weibull_modulus");
+        m.flaws = value_of(flaw_models, r.string("flaws"));
         m.wall_friction = r.number("wall_friction");
         if (auto k = r.optional_number("flaw_density")) m.flaw_density = *k;
         if (auto cg = r.optional_number("crack_speed"))

@@ -845,6 +845,7 @@ void Simulation::update_plasticity_and_damage(double dt) {
     const auto damage = store_[f_.damage];
     const auto active = store_[f_.active_flaws];
     const auto rho = store_[f_.density];
+    const auto mass = store_[f_.mass];
     const auto id = store_[f_.id];
     parallel_for(S.size(), [&](std::size_t i) {
         const std::int32_t mi = material[i];
@@ -868,10 +869,19 @@ void Simulation::update_plasticity_and_damage(double dt) {
             }
             const double strain = effective_tensile_strain(principal_values(sigma)[0],
                                                            m.bulk_modulus, m.shear_modulus);
-            const auto pid = static_cast<std::uint32_t>(id[i]);
-            active[i] = flaws_.active(pid, strain);
+            int total = 0;
+            if (m.flaws == FlawModel::particle_threshold) {
+                const ThresholdFlaws f =
+                    threshold_flaws(strain, mass[i] / rho[i], m.flaw_density, m.weibull_modulus);
+                active[i] = f.active;
+                total = f.total;
+            } else {
+                const auto pid = static_cast<std::uint32_t>(id[i]);
+                active[i] = flaws_.active(pid, strain);
+                total = flaws_.total(pid);
+            }
             damage[i] = grow_damage(damage[i], strain, m.damage_alpha(), m.weibull_modulus,
-                                    active[i], flaws_.total(pid), dt);
+                                    active[i], total, dt);
         }
     });
 }

@@ -43,6 +43,18 @@ inline double damage_threshold(double particle_volume, double flaw_density,
     return std::pow(particle_volume * flaw_density, -1.0 / weibull_modulus);
 }
 
+// The flaws a particle counts at strain eps when eq. 22 is its only threshold (FlawModel::
+// particle_threshold): one, active at or above ((m_a / rho_a) k)^{-1/m}, so that D is capped
+// only at 1.
+struct ThresholdFlaws {
+    int active, total;
+};
+inline ThresholdFlaws threshold_flaws(double strain, double particle_volume, double flaw_density,
+                                      double weibull_modulus) {
+    return {strain >= damage_threshold(particle_volume, flaw_density, weibull_modulus) ? 1 : 0,
+            1};
+}
+
 // Eq. 19's right-hand side, d(D^{1/3})/dt, for eps > 0.
 inline double damage_growth_rate(double strain, double alpha, double weibull_modulus) {
     if (strain <= 0) return 0;

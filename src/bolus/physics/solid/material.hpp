@@ -12,6 +12,11 @@
 
 namespace bolus {
 
+// Where brittle damage may grow (damage.hpp): at a particle's weakest explicit flaw, capped at
+// its share of active flaws (Benz & Asphaug, the default), or above eq. 22's threshold for the
+// particle's own volume, uncapped (eq. 22 as the paper prints it; beyond the default).
+enum class FlawModel { explicit_flaws, particle_threshold };
+
 struct SolidMaterial {
     std::string name = "material";
     double density = 1200;         // rho0, kg/m^3
@@ -26,6 +31,7 @@ struct SolidMaterial {
     double flaw_density = 0;     // k, m^-3
     double weibull_modulus = 9;  // m
     double crack_speed = 0;      // C_g, m/s
+    FlawModel flaws = FlawModel::explicit_flaws;
     // Coulomb friction against walls (physics/wall_friction.hpp): 0, the paper's, is frictionless.
     double wall_friction = 0;  // mu
 
