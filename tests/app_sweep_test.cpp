@@ -267,10 +267,9 @@ TEST(Sweep, AStopInterruptsTheRunningVariantAndResumeFinishesTheSweep) {
     EXPECT_EQ(status_of(sweep, "thin"), "ok");
     EXPECT_EQ(status_of(sweep, "thick"), "ok");
     EXPECT_NE(read_json(thin / "summary.json").at("resumed_from").get<std::string>(), "");
-    EXPECT_EQ(read_json(options.out_dir / "thick" / "summary.json")
-                  .at("resumed_from")
-                  .get<std::string>(),
-              "");
+    EXPECT_EQ(
+        read_json(options.out_dir / "thick" / "summary.json").at("resumed_from").get<std::string>(),
+        "");
     EXPECT_NEAR(last_probe_time(thin), stopped_at + 0.004, 2.5e-3);
     // The first run's log is kept, the resumed run's added after it.
     EXPECT_NE(test_files::read_file(thin / "log.txt").find("interrupted at"), std::string::npos);

@@ -12,9 +12,9 @@
 #include <atomic>
 #include <cctype>
 #include <cerrno>
-#include <csignal>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -50,8 +50,8 @@ struct VariantRun {
     bool interrupted = false;  // stopped by a stop to the sweep (its checkpoint written)
     bool kept = false;         // (resume) ended in the earlier sweep: kept, not run again
     bool continues = false;    // (resume) runs on from its own last checkpoint
-    int exit_code = -1;  // the process's exit status; 128 + signal when killed; -1 not run
-    double wall_seconds = 0;  // over every sweep that ran it
+    int exit_code = -1;        // the process's exit status; 128 + signal when killed; -1 not run
+    double wall_seconds = 0;   // over every sweep that ran it
     std::string error;
 };
 
@@ -275,12 +275,8 @@ std::string last_lines(const fs::path& path, int count) {
 std::vector<std::string> run_arguments(const SweepOptions& options, const VariantRun& variant,
                                        int threads) {
     if (variant.continues) {  // its scene and overrides are in its own run.json
-        std::vector<std::string> args = {options.executable.string(),
-                                         "run",
-                                         "--resume",
-                                         variant.dir.string(),
-                                         "--quiet",
-                                         "--threads",
+        std::vector<std::string> args = {options.executable.string(), "run",     "--resume",
+                                         variant.dir.string(),        "--quiet", "--threads",
                                          std::to_string(threads)};
         if (options.end_time) {
             args.push_back("--end-time");
@@ -327,8 +323,8 @@ void report(const SweepOptions& options, std::string_view line) {
 
 void finish(const SweepOptions& options, VariantRun& v, int status) {
     const int signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-    if ((WIFEXITED(status) && WEXITSTATUS(status) == sweep_exit_interrupted) ||
-        signal == SIGINT || signal == SIGTERM) {
+    if ((WIFEXITED(status) && WEXITSTATUS(status) == sweep_exit_interrupted) || signal == SIGINT ||
+        signal == SIGTERM) {
         // Stopped (by the sweep's stop, or a stop of its own): resumable, not failed.
         v.interrupted = true;
         v.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + signal;
@@ -389,9 +385,9 @@ void run_variants(const SweepOptions& options, std::vector<VariantRun>& variants
                 v.interrupted = false;
                 v.exit_code = -1;
                 running.push_back({index, pid, Clock::now()});
-                report(options, fmt::format("{} {} ({} thread{})",
-                                            v.continues ? "resume" : "start ", v.name, threads,
-                                            threads == 1 ? "" : "s"));
+                report(options,
+                       fmt::format("{} {} ({} thread{})", v.continues ? "resume" : "start ", v.name,
+                                   threads, threads == 1 ? "" : "s"));
             } catch (const std::runtime_error& e) {
                 v.error = e.what();
                 report(options, fmt::format("failed {}: {}", v.name, v.error));
@@ -492,9 +488,9 @@ void write_summary_csv(const fs::path& path, const std::vector<VariantRun>& vari
         out << csv_line(header);
         for (std::size_t i = 0; i < variants.size(); ++i) {
             const VariantRun& v = variants[i];
-            std::vector<std::string> fields = {
-                v.name, status_of(v), std::to_string(v.exit_code),
-                fmt::format("{:.3f}", v.wall_seconds), joined(v.overrides, "; ")};
+            std::vector<std::string> fields = {v.name, status_of(v), std::to_string(v.exit_code),
+                                               fmt::format("{:.3f}", v.wall_seconds),
+                                               joined(v.overrides, "; ")};
             for (const auto& c : numeric) {
                 const std::size_t k =
                     g.tables[i] ? column_index(*g.tables[i], c) : std::string::npos;
@@ -551,9 +547,10 @@ void write_sweep_json(const fs::path& path, const SweepOptions& options, const S
 std::vector<VariantRun> resumed_variants(const fs::path& dir, SweepOptions& options) {
     const fs::path file = dir / "sweep.json";
     if (!fs::exists(file))
-        throw InputError(fmt::format("{}: no sweep.json, so not a sweep folder (bolus sweep "
-                                     "writes it when it starts)",
-                                     dir.string()));
+        throw InputError(
+            fmt::format("{}: no sweep.json, so not a sweep folder (bolus sweep "
+                        "writes it when it starts)",
+                        dir.string()));
     std::vector<VariantRun> variants;
     try {
         const nlohmann::json j = nlohmann::json::parse(read_text(file));

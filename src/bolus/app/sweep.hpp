@@ -37,9 +37,9 @@
 namespace bolus {
 
 struct SweepOptions {
-    std::string scene;                   // scene file or built-in name, as `bolus run` takes it
-    std::filesystem::path out_dir;       // empty: out/<scene name>-sweep
-    std::filesystem::path resume;        // continue the sweep in this folder (scene etc. unused)
+    std::string scene;              // scene file or built-in name, as `bolus run` takes it
+    std::filesystem::path out_dir;  // empty: out/<scene name>-sweep
+    std::filesystem::path resume;   // continue the sweep in this folder (scene etc. unused)
     int jobs = 0;  // variants run at once (each gets cores / jobs threads); 0: 2, or on resume
                    // the sweep's own
     std::optional<double> end_time;      // passed to every run as --end-time

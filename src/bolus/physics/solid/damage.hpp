@@ -51,8 +51,7 @@ struct ThresholdFlaws {
 };
 inline ThresholdFlaws threshold_flaws(double strain, double particle_volume, double flaw_density,
                                       double weibull_modulus) {
-    return {strain >= damage_threshold(particle_volume, flaw_density, weibull_modulus) ? 1 : 0,
-            1};
+    return {strain >= damage_threshold(particle_volume, flaw_density, weibull_modulus) ? 1 : 0, 1};
 }
 
 // Eq. 19's right-hand side, d(D^{1/3})/dt, for eps > 0.
