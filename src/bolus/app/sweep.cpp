@@ -27,6 +27,7 @@
 
 #include "bolus/core/error.hpp"
 #include "bolus/core/file_io.hpp"
+#include "bolus/core/stop_signals.hpp"
 #include "bolus/report/report.hpp"
 #include "bolus/scene/scene_schema.hpp"
 #include "bolus/sim/runner.hpp"
@@ -69,25 +70,6 @@ static_assert(std::atomic<bool>::is_always_lock_free);  // so a signal handler m
 extern "C" void on_sweep_signal(int) {
     sweep_stop.store(true);
 }
-
-// SIGINT and SIGTERM ask the sweep to stop while it runs its variants; the handlers that were
-// there before come back after.
-class SweepSignals {
-  public:
-    SweepSignals()
-        : interrupt_(std::signal(SIGINT, on_sweep_signal)),
-          terminate_(std::signal(SIGTERM, on_sweep_signal)) {}
-    ~SweepSignals() {
-        std::signal(SIGINT, interrupt_ == SIG_ERR ? SIG_DFL : interrupt_);
-        std::signal(SIGTERM, terminate_ == SIG_ERR ? SIG_DFL : terminate_);
-    }
-    SweepSignals(const SweepSignals&) = delete;
-    SweepSignals& operator=(const SweepSignals&) = delete;
-
-  private:
-    void (*interrupt_)(int);
-    void (*terminate_)(int);
-};
 
 // ---- CSV ----------------------------------------------------------------------------------
 
@@ -359,7 +341,7 @@ void run_variants(const SweepOptions& options, std::vector<VariantRun>& variants
         pid_t pid;
         Clock::time_point start;
     };
-    const SweepSignals signals;
+    const StopSignals signals(on_sweep_signal);  // SIGINT, SIGTERM: request_sweep_stop
     std::vector<Running> running;
     std::size_t next = 0;
     bool stopping = false;

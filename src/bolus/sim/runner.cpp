@@ -5,7 +5,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -16,6 +15,7 @@
 #include "bolus/core/error.hpp"
 #include "bolus/core/file_io.hpp"
 #include "bolus/core/parallel.hpp"
+#include "bolus/core/stop_signals.hpp"
 #include "bolus/output/checkpoint.hpp"
 #include "bolus/output/probe_table.hpp"
 #include "bolus/output/summary.hpp"
@@ -36,25 +36,6 @@ static_assert(std::atomic<bool>::is_always_lock_free);  // so a signal handler m
 extern "C" void on_stop_signal(int) {
     request_stop();
 }
-
-// SIGINT and SIGTERM ask the run to stop (request_stop) while it lives; the handlers that were
-// there before come back after it.
-class StopSignals {
-  public:
-    StopSignals()
-        : interrupt_(std::signal(SIGINT, on_stop_signal)),
-          terminate_(std::signal(SIGTERM, on_stop_signal)) {}
-    ~StopSignals() {
-        std::signal(SIGINT, interrupt_ == SIG_ERR ? SIG_DFL : interrupt_);
-        std::signal(SIGTERM, terminate_ == SIG_ERR ? SIG_DFL : terminate_);
-    }
-    StopSignals(const StopSignals&) = delete;
-    StopSignals& operator=(const StopSignals&) = delete;
-
-  private:
-    void (*interrupt_)(int);
-    void (*terminate_)(int);
-};
 
 // The groups whose solid statistics probes.csv reports: each solid body, then each region.
 std::vector<StatGroup> stat_groups(const Simulation& sim) {
@@ -217,7 +198,7 @@ class Session {
         if (sim_.step_count() == 0 && sim_.time() == 0) write_output();
         RunResult result;
         result.particles = sim_.particles().size();
-        const StopSignals signals;
+        const StopSignals signals(on_stop_signal);  // SIGINT, SIGTERM: request_stop
         try {
             while (sim_.time() < end_time_ - 1e-12 * end_time_) {
                 if (options_.stop_after_steps >= 0 &&
