@@ -89,6 +89,16 @@ fs::path bolus_binary() {
     return fs::read_symlink("/proc/self/exe").parent_path() / "bolus";
 }
 
+// A quiet sweep of the tank and its variants in `dir`, run by the bolus beside the tests.
+SweepOptions tank_sweep(const fs::path& dir) {
+    SweepOptions options;
+    options.scene = write_scene(dir, std::string(tank_scene) + tank_variants).string();
+    options.out_dir = dir / "out";
+    options.executable = bolus_binary();
+    options.quiet = true;
+    return options;
+}
+
 }  // namespace
 
 TEST(Sweep, RunsValidVariantsReportsBadOneAndGathersProbes) {
@@ -190,12 +200,8 @@ double last_probe_time(const fs::path& run) {
 TEST(Sweep, ResumeKeepsEndedVariantsAndContinuesAnInterruptedOne) {
     if (!fs::exists(bolus_binary())) GTEST_SKIP() << "no bolus binary beside the tests";
     const fs::path dir = test_files::fresh_dir("sweep_resume");
-    SweepOptions options;
-    options.scene = write_scene(dir, std::string(tank_scene) + tank_variants).string();
-    options.out_dir = dir / "out";
-    options.executable = bolus_binary();
+    SweepOptions options = tank_sweep(dir);
     options.end_time = 0.004;
-    options.quiet = true;
     ASSERT_EQ(run_sweep(options), sweep_exit_some_failed);  // "bad" does not load
     const fs::path json_file = options.out_dir / "sweep.json";
     // As if the sweep had been stopped in "thick" and asked for a longer run.
@@ -229,14 +235,10 @@ TEST(Sweep, ResumeKeepsEndedVariantsAndContinuesAnInterruptedOne) {
 TEST(Sweep, AStopInterruptsTheRunningVariantAndResumeFinishesTheSweep) {
     if (!fs::exists(bolus_binary())) GTEST_SKIP() << "no bolus binary beside the tests";
     const fs::path dir = test_files::fresh_dir("sweep_stop");
-    SweepOptions options;
-    options.scene = write_scene(dir, std::string(tank_scene) + tank_variants).string();
-    options.out_dir = dir / "out";
-    options.executable = bolus_binary();
+    SweepOptions options = tank_sweep(dir);
     options.end_time = 100.0;  // far beyond where the stop comes
     options.only = {"thin", "thick"};
     options.jobs = 1;
-    options.quiet = true;
     int rc = -1;
     std::thread sweep_thread([&] { rc = run_sweep(options); });
     const fs::path thin = options.out_dir / "thin";
