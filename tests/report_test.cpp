@@ -288,6 +288,42 @@ TEST(ReportSweep, OverlaysEveryVariantAndListsTheFailedOne) {
     EXPECT_NE(html.find("src=\"force.png\""), std::string::npos);
 }
 
+TEST(ReportSweep, TrendsFitEachVariedParameterAndLeaveSingleVariantsOut) {
+    // Three yield stresses with peaks on a line, one K variant (no trend of its own).
+    const fs::path sweep = fresh_dir("sweep_trends");
+    const double peaks[] = {-0.4, -0.7, -1.0};
+    std::string variants;
+    for (int k = 0; k < 3; ++k) {
+        const std::string name = fmt::format("Y{}", k);
+        write(sweep / name / "probes.csv", bite_probes(peaks[k], 0.4));
+        write(sweep / name / "summary.json", summary_json("jelly-bean-bite"));
+        variants += fmt::format(
+            R"({{"name": "{}", "status": "ok", "overrides": ["material[0].yield_stress={}e3"]}},)",
+            name, 30 * (k + 1));
+    }
+    write(sweep / "K" / "probes.csv", bite_probes(-0.6, 0.4));
+    write(sweep / "K" / "summary.json", summary_json("jelly-bean-bite"));
+    write(sweep / "sweep.json",
+          R"({"scene": {"name": "jelly-bean-bite"}, "variants": [)" + variants +
+              R"({"name": "K", "status": "ok", "overrides": ["material[0].bulk_modulus=2e6",
+                                                             "material[0].shear_modulus=1e6"]}]})");
+    ReportOptions options;
+    options.images = false;
+    const std::string html = test_files::read_file(write_report(sweep, options));
+    const auto trends = html.find("<h2>Trends</h2>");
+    ASSERT_NE(trends, std::string::npos) << html;
+    EXPECT_NE(html.find("<h3>material[0].yield_stress</h3>", trends), std::string::npos);
+    EXPECT_EQ(html.find("<h3>material[0].bulk_modulus", trends), std::string::npos);
+    // |F| = sqrt(Fz^2 + 0.01^2) (bite_probes' Fx): 0.1 + 1e-5 x but for the last digits; the
+    // spread (1.0 - 0.4) / 0.7.
+    EXPECT_NE(html.find("<td class=\"text\">Y2</td><td>90000</td><td>1</td>", trends),
+              std::string::npos);
+    EXPECT_NE(html.find("<td>0.1002 + 9.999e-06 x</td>", trends), std::string::npos) << html;
+    EXPECT_NE(html.find("<td class=\"text\">R<sup>2</sup></td><td></td><td>1</td>", trends),
+              std::string::npos);
+    EXPECT_NE(html.find("<td>85.7 %</td>", trends), std::string::npos);
+}
+
 TEST(ReportErrors, MalformedProbesNameTheFileAndLine) {
     const fs::path run = fresh_dir("bad");
     write(run / "probes.csv", "time,lower_teeth_Fz,lower_teeth_work\n0,1,0\n0.1,abc,0\n0.2,1,0\n");

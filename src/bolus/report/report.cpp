@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bolus/analysis/trend.hpp"
 #include "bolus/core/error.hpp"
 #include "bolus/core/file_io.hpp"
 #include "bolus/core/xml_text.hpp"
@@ -844,6 +845,131 @@ void sweep_plots(const std::vector<VariantData>& variants, PlotWriter& plots) {
     plots.write("work.png", work, fmt::format("Cumulative work of {}, one line per variant", wall));
 }
 
+// ---- the sweep's trends -------------------------------------------------------------------
+
+// An override "key=value" whose value is a number.
+struct NumericOverride {
+    std::string key;
+    double value = 0;
+};
+
+std::optional<NumericOverride> numeric_override(const std::string& text) {
+    const auto at = text.find('=');
+    if (at == std::string::npos) return std::nullopt;
+    const auto value = parse_number(trimmed(std::string_view(text).substr(at + 1)));
+    if (!value || !std::isfinite(*value)) return std::nullopt;
+    return NumericOverride{trimmed(std::string_view(text).substr(0, at)), *value};
+}
+
+// The finished variants that set the same keys to numbers, by the first key's value: one
+// parameter the sweep varies (the K variants set K and G together).
+struct ParameterSeries {
+    std::vector<std::string> keys;
+    std::vector<std::pair<double, const VariantData*>> members;  // ascending value
+    bool logarithmic = false;  // the values span two decades or more: fitted against log10
+};
+
+std::vector<ParameterSeries> parameter_series(const std::vector<VariantData>& variants) {
+    std::vector<ParameterSeries> series;
+    for (const auto& v : variants) {
+        if (!v.run || v.status != "ok" || v.overrides.empty()) continue;
+        std::vector<std::string> keys;
+        std::optional<double> first;
+        for (const auto& o : v.overrides) {
+            const auto n = numeric_override(o);
+            if (!n) {
+                keys.clear();
+                break;
+            }
+            keys.push_back(n->key);
+            if (!first) first = n->value;
+        }
+        if (keys.empty()) continue;
+        auto it = std::find_if(series.begin(), series.end(),
+                               [&](const ParameterSeries& s) { return s.keys == keys; });
+        if (it == series.end()) it = series.insert(series.end(), ParameterSeries{keys, {}});
+        it->members.emplace_back(*first, &v);
+    }
+    std::vector<ParameterSeries> varied;
+    for (auto& s : series) {
+        std::stable_sort(s.members.begin(), s.members.end(),
+                         [](const auto& a, const auto& b) { return a.first < b.first; });
+        std::set<double> values;
+        for (const auto& m : s.members) values.insert(m.first);
+        if (values.size() < 3) continue;
+        s.logarithmic = *values.begin() > 0 && *values.rbegin() >= 100 * *values.begin();
+        varied.push_back(std::move(s));
+    }
+    return varied;
+}
+
+// "a + b x" of a fitted line, or a dash.
+std::string line_cell(const std::optional<LineFit>& fit) {
+    if (!fit) return "<td>&ndash;</td>";
+    return fmt::format("<td>{} {} {} x</td>", number(fit->intercept),
+                       fit->slope < 0 ? "&minus;" : "+", number(std::abs(fit->slope)));
+}
+
+// Each varied parameter's table: the key measures of its variants, then their least-squares
+// lines against it, R^2 and the spread.
+void add_trend_tables(Page& page, const std::vector<VariantData>& variants) {
+    const std::vector<ParameterSeries> all = parameter_series(variants);
+    if (all.empty()) return;
+    page.add(
+        "<h2>Trends</h2>\n<p>The variants that set the same parameters, in the order of the "
+        "first one's value x, with each measure's least-squares line against x (against log10 x "
+        "where the values span two decades or more), its R<sup>2</sup>, and the spread (max "
+        "&minus; min) / mean.</p>\n");
+    struct Measure {
+        const char* header;
+        double (*of)(const KeyMeasures&);
+    };
+    const Measure measures[] = {
+        {"peak |force|, N", [](const KeyMeasures& k) { return std::abs(k.magnitude.value); }},
+        {"work at end, mJ", [](const KeyMeasures& k) { return k.work_mj; }},
+        {"max contact area, mm<sup>2</sup>", [](const KeyMeasures& k) { return k.max_area_mm2; }},
+        {"splits at t, s", [](const KeyMeasures& k) { return k.split_time; }},
+        {"mean damage then", [](const KeyMeasures& k) { return k.split_damage_mean; }},
+    };
+    for (const ParameterSeries& s : all) {
+        const std::string x_name = s.logarithmic ? "log10 x" : "x";
+        page.add(fmt::format(
+            "<h3>{}</h3>\n<table>\n<tr><th class=\"text\">variant</th><th>x = "
+            "{}</th>",
+            xml_escape(fmt::format("{}", fmt::join(s.keys, ", "))), xml_escape(s.keys.front())));
+        for (const Measure& m : measures) page.add(fmt::format("<th>{}</th>", m.header));
+        page.add("</tr>\n");
+        std::vector<double> x;
+        std::vector<std::vector<double>> y(std::size(measures));
+        for (const auto& [value, v] : s.members) {
+            const KeyMeasures k = key_measures(*v->run);
+            x.push_back(s.logarithmic ? std::log10(value) : value);
+            std::string row =
+                fmt::format("<tr><td class=\"text\">{}</td>", xml_escape(v->name)) + cell(value, 6);
+            for (std::size_t q = 0; q < std::size(measures); ++q) {
+                y[q].push_back(measures[q].of(k));
+                row += cell(y[q].back());
+            }
+            page.add(row + "</tr>\n");
+        }
+        std::string line = fmt::format(
+                        "<tr><td class=\"text\">least-squares line</td><td "
+                        "class=\"text\">in {}</td>",
+                        x_name),
+                    r2 = "<tr><td class=\"text\">R<sup>2</sup></td><td></td>",
+                    spread = "<tr><td class=\"text\">spread</td><td></td>";
+        for (const auto& values : y) {
+            const std::optional<LineFit> fit = fit_line(x, values);
+            line += line_cell(fit);
+            r2 += fit ? cell(fit->r_squared) : "<td>&ndash;</td>";
+            const double rs = relative_spread(values);
+            spread += std::isfinite(rs) ? fmt::format("<td>{} %</td>", number(100 * rs, 3))
+                                        : "<td>&ndash;</td>";
+        }
+        page.add(line + "</tr>\n" + r2 + "</tr>\n" + spread + "</tr>\n</table>\n");
+    }
+}
+
 fs::path write_sweep_report(const fs::path& dir, const ReportOptions& options) {
     const json sweep = read_json_if_present(dir / "sweep.json");
     const std::vector<VariantData> variants = load_variants(dir, sweep);
@@ -893,6 +1019,7 @@ fs::path write_sweep_report(const fs::path& dir, const ReportOptions& options) {
         page.add(row);
     }
     page.add("</table>\n");
+    add_trend_tables(page, variants);
 
     // The food of every variant at the snapshot times.
     bool any_stats = false;
