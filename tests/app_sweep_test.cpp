@@ -277,6 +277,43 @@ TEST(Sweep, AStopInterruptsTheRunningVariantAndResumeFinishesTheSweep) {
     EXPECT_NE(test_files::read_file(thin / "log.txt").find("interrupted at"), std::string::npos);
 }
 
+// A sweep started with --only grows on resume by the variants added: the ended one is kept,
+// the added one runs, and sweep.json names both; an unknown or repeated name is an error.
+TEST(Sweep, ResumeWithAddRunsTheAddedVariantsAndKeepsTheEndedOnes) {
+    if (!fs::exists(bolus_binary())) GTEST_SKIP() << "no bolus binary beside the tests";
+    const fs::path dir = test_files::fresh_dir("sweep_add");
+    SweepOptions options = tank_sweep(dir);
+    options.end_time = 0.004;
+    options.only = {"thin"};
+    ASSERT_EQ(run_sweep(options), 0);
+    const std::string thin_probes = test_files::read_file(options.out_dir / "thin" / "probes.csv");
+
+    SweepOptions resume;
+    resume.resume = options.out_dir;
+    resume.executable = bolus_binary();
+    resume.quiet = true;
+    resume.add = {"thick"};
+    EXPECT_EQ(run_sweep(resume), 0);
+    EXPECT_EQ(test_files::read_file(options.out_dir / "thin" / "probes.csv"), thin_probes);
+    EXPECT_NEAR(last_probe_time(options.out_dir / "thick"), 0.004, 1e-3);
+    const nlohmann::json sweep = read_json(options.out_dir / "sweep.json");
+    EXPECT_EQ(status_of(sweep, "thin"), "ok");
+    EXPECT_EQ(status_of(sweep, "thick"), "ok");
+    EXPECT_EQ(sweep["options"]["only"], nlohmann::json({"thin", "thick"}));
+    EXPECT_EQ(lines_of(test_files::read_file(options.out_dir / "sweep_summary.csv")).size(), 3u);
+
+    for (const auto& [name, message] : {std::pair{"thick", "is in the sweep already"},
+                                        std::pair{"nope", "no variant \"nope\""}}) {
+        resume.add = {name};
+        try {
+            run_sweep(resume);
+            ADD_FAILURE() << "expected an InputError for " << name;
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+        }
+    }
+}
+
 TEST(Sweep, ResumeOfAFolderWithoutSweepJsonIsAnInputError) {
     const fs::path dir = test_files::fresh_dir("sweep_resume_none");
     SweepOptions options;

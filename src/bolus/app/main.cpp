@@ -199,6 +199,11 @@ int main(int argc, char** argv) {
         ->take_all();
     sweep->add_option("--only", sweep_options.only, "Run only these variants: --only a,b")
         ->delimiter(',');
+    sweep
+        ->add_option("--add", sweep_options.add,
+                     "With --resume: add more of the scene's variants to the sweep and run "
+                     "them: --add c,d")
+        ->delimiter(',');
     sweep->add_flag("--list", sweep_options.list_only,
                     "Print the variants and their overrides, run nothing");
     sweep->add_flag("--quiet,-q", sweep_options.quiet, "No progress lines");
@@ -301,6 +306,10 @@ int main(int argc, char** argv) {
                 throw bolus::InputError(
                     "--resume continues a sweep as it was set up: give no scene, --set, --only, "
                     "--end-time or --list");
+            if (sweep_options.resume.empty() && !sweep_options.add.empty())
+                throw bolus::InputError(
+                    "--add adds variants to a stopped or finished sweep: use it with --resume "
+                    "DIR (a new sweep takes --only)");
             if (sweep_end_time > 0) sweep_options.end_time = sweep_end_time;
             return bolus::run_sweep(sweep_options);  // 0 all ok, 3 some variant failed
         }

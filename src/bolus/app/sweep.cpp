@@ -607,11 +607,15 @@ int run_sweep(const SweepOptions& given) {
                        v.overrides.empty() ? "(the scene as it is)" : joined(v.overrides, "  "));
         return 0;
     }
-    if (!resuming)
-        for (const auto& wanted : options.only)
-            if (std::find(names.begin(), names.end(), wanted) == names.end())
-                throw InputError(fmt::format("{}: no variant \"{}\" (the variants: {})",
-                                             source.name, wanted, joined(names, ", ")));
+    for (const auto& wanted : resuming ? options.add : options.only)
+        if (std::find(names.begin(), names.end(), wanted) == names.end())
+            throw InputError(fmt::format("{}: no variant \"{}\" (the variants: {})", source.name,
+                                         wanted, joined(names, ", ")));
+    for (const auto& wanted : options.add)
+        if (std::any_of(variants.begin(), variants.end(),
+                        [&](const VariantRun& v) { return v.name == wanted; }))
+            throw InputError(fmt::format("{}: variant \"{}\" is in the sweep already",
+                                         (options.resume / "sweep.json").string(), wanted));
 
     if (options.out_dir.empty()) options.out_dir = fs::path("out") / (scene.name + "-sweep");
     if (options.executable.empty()) options.executable = fs::read_symlink("/proc/self/exe");
@@ -624,10 +628,17 @@ int run_sweep(const SweepOptions& given) {
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const int threads = std::max(1, cores / options.jobs);
 
-    if (!resuming)
+    // The variants to run from the start: the scene's (those in `only`), or on resume those
+    // added to the sweep, which `only` then names too.
+    auto listed = [](const std::vector<std::string>& names, const std::string& name) {
+        return std::find(names.begin(), names.end(), name) != names.end();
+    };
+    if (resuming && !options.only.empty())
+        options.only.insert(options.only.end(), options.add.begin(), options.add.end());
+    if (!resuming || !options.add.empty())
         for (const auto& v : scene.variants) {
-            if (!options.only.empty() &&
-                std::find(options.only.begin(), options.only.end(), v.name) == options.only.end())
+            if (resuming ? !listed(options.add, v.name)
+                         : !options.only.empty() && !listed(options.only, v.name))
                 continue;
             check_variant_name(source.name, v.name);
             VariantRun run;

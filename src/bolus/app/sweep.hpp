@@ -22,11 +22,13 @@
 // `bolus sweep --resume DIR` then continues the sweep as it was set up (its scene, overrides,
 // end time and variants, from DIR/sweep.json): it keeps the variants that ended (ok or
 // failed), continues each interrupted one from its last checkpoint (`bolus run --resume`, its
-// log appended to), and runs the rest from the start.
+// log appended to), and runs the rest from the start. With `add`, the scene's variants of those
+// names join the sweep as pending (a sweep started with --only grows by the rest).
 //
 // Exit codes (the return value of run_sweep): 0 every variant ran to the end, 3 at least one
 // failed (see sweep_summary.csv); bad input to the sweep itself (no such scene, no variants, an
-// unknown name in `only`, bad global overrides) throws InputError, exit 1 in `bolus`.
+// unknown name in `only` or `add`, a name in `add` already in the sweep, bad global overrides)
+// throws InputError, exit 1 in `bolus`.
 #pragma once
 
 #include <filesystem>
@@ -45,6 +47,7 @@ struct SweepOptions {
     std::optional<double> end_time;      // passed to every run as --end-time
     std::vector<std::string> overrides;  // --set key=value applied to every variant (first)
     std::vector<std::string> only;       // run only these variants (empty: all)
+    std::vector<std::string> add;        // (resume) more of the scene's variants, run as pending
     bool list_only = false;              // print the variants and their overrides, run nothing
     std::filesystem::path executable;    // the bolus binary; empty: this process's own
     bool quiet = false;                  // no progress lines
