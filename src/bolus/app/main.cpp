@@ -306,10 +306,6 @@ int main(int argc, char** argv) {
                 throw bolus::InputError(
                     "--resume continues a sweep as it was set up: give no scene, --set, --only, "
                     "--end-time or --list");
-            if (sweep_options.resume.empty() && !sweep_options.add.empty())
-                throw bolus::InputError(
-                    "--add adds variants to a stopped or finished sweep: use it with --resume "
-                    "DIR (a new sweep takes --only)");
             if (sweep_end_time > 0) sweep_options.end_time = sweep_end_time;
             return bolus::run_sweep(sweep_options);  // 0 all ok, 3 some variant failed
         }

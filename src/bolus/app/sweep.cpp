@@ -584,6 +584,10 @@ int run_sweep(const SweepOptions& given) {
         throw InputError(
             fmt::format("bolus sweep: --jobs must be at least 1 (got {})", options.jobs));
     const bool resuming = !options.resume.empty();
+    if (!resuming && !options.add.empty())
+        throw InputError(
+            "--add adds variants to a stopped or finished sweep: use it with --resume DIR (a new "
+            "sweep takes --only)");
     std::vector<VariantRun> variants;
     if (resuming) {
         options.out_dir = options.resume;
